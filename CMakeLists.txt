@@ -1,0 +1,101 @@
+cmake_minimum_required(VERSION 3.25)
+project(skein VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(SKEIN_WERROR "Treat warnings as errors" ON)
+option(SKEIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SKEIN_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
+
+# Our own code: strict warnings. -ffp-contract=off keeps every floating-point result identical
+# between the simulator and the agent processes (no FMA contraction that differs by call site).
+add_library(skein_warnings INTERFACE)
+target_compile_options(skein_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion -ffp-contract=off $<$<BOOL:${SKEIN_WERROR}>:-Werror>)
+if(SKEIN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(GTest REQUIRED)
+
+# --- Core: pure, deterministic, no DDS, no YAML -------------------------------------------------
+add_library(skein_core
+  common/src/core/swarm_spec.cc
+  common/src/core/topology.cc
+  common/src/core/link_model.cc
+  common/src/core/delay_model.cc
+  common/src/core/network_process.cc
+  common/src/core/formation.cc
+  common/src/core/trajectory.cc
+  common/src/core/reference.cc
+  common/src/core/history.cc
+  common/src/core/simulator.cc
+  common/src/core/summary.cc
+  common/src/core/error_system.cc
+  common/src/core/stability.cc
+  common/src/core/delay_margin.cc
+  common/src/core/mean_square.cc
+  common/src/core/lyapunov.cc
+  common/src/core/algorithm1.cc
+)
+target_include_directories(skein_core PUBLIC common/include)
+target_link_libraries(skein_core PUBLIC Eigen3::Eigen PRIVATE skein_warnings)
+
+# --- Config: the only place yaml-cpp appears --------------------------------------------------
+add_library(skein_config common/src/config/load.cc)
+target_link_libraries(skein_config PUBLIC skein_core PRIVATE yaml-cpp skein_warnings)
+
+# --- Tools ------------------------------------------------------------------------------------
+add_library(skein_cli common/src/cli/args.cc common/src/cli/output.cc common/src/cli/run_output.cc)
+target_link_libraries(skein_cli PUBLIC skein_core PRIVATE skein_warnings)
+
+add_executable(skein-sim common/tools/skein_sim.cc)
+target_link_libraries(skein-sim PRIVATE skein_config skein_cli skein_warnings)
+add_executable(skein-analyze common/tools/skein_analyze.cc)
+target_link_libraries(skein-analyze PRIVATE skein_config skein_cli skein_warnings)
+
+# --- Tests ------------------------------------------------------------------------------------
+enable_testing()
+include(GoogleTest)
+set(SKEIN_TEST_SOURCES
+  tests/core/random_test.cc
+  tests/core/topology_test.cc
+  tests/core/formation_test.cc
+  tests/core/history_test.cc
+  tests/core/controller_test.cc
+  tests/core/simulator_test.cc
+  tests/core/error_system_test.cc
+  tests/core/stability_test.cc
+  tests/core/delay_margin_test.cc
+  tests/core/mean_square_test.cc
+  tests/core/paper_reproduction_test.cc
+  tests/config/load_test.cc
+)
+add_executable(skein_tests ${SKEIN_TEST_SOURCES})
+target_link_libraries(skein_tests PRIVATE skein_core skein_config GTest::gtest_main skein_warnings)
+target_compile_definitions(skein_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config"
+  SKEIN_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
+gtest_discover_tests(skein_tests DISCOVERY_TIMEOUT 60)
+
+# CLI smoke tests: the shipped scenarios run through the real binaries.
+add_test(NAME cli.sim_paper_json COMMAND skein-sim --config ${CMAKE_SOURCE_DIR}/config/paper_switching_tau2.yaml --json)
+add_test(NAME cli.analyze_paper_json COMMAND skein-analyze --config ${CMAKE_SOURCE_DIR}/config/paper_switching_tau2.yaml --json --lyapunov-steps 2000 --lyapunov-runs 8 --algorithm1-runs 20)
+add_test(NAME cli.sim_bad_config COMMAND skein-sim --config ${CMAKE_SOURCE_DIR}/tests/data/bad_sigma.yaml)
+set_tests_properties(cli.sim_bad_config PROPERTIES WILL_FAIL TRUE)
+
+# --- Benchmarks (not part of ctest) -----------------------------------------------------------
+if(SKEIN_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(skein_bench tests/bench/simulator_bench.cc tests/bench/analysis_bench.cc)
+  target_link_libraries(skein_bench PRIVATE skein_core skein_config benchmark::benchmark_main skein_warnings)
+  target_compile_definitions(skein_bench PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+endif()

@@ -1,0 +1,50 @@
+#pragma once
+/// @file
+/// The delay model (paper Section III-B, Assumption 1): the internal delay tau_ii(t) of each agent
+/// and the channel delay tau_ji(t) of each directed link, in steps, each fixed or uniform on
+/// {0..tau_m}, from counter-based draws.
+
+#include <cstdint>
+#include <vector>
+
+#include "skein/core/random.h"
+#include "skein/core/swarm_spec.h"
+#include "skein/core/topology.h"
+
+namespace skein::core {
+
+/// Pure function of (seed, step, entity): any process can draw any delay in any order.
+class DelayModel {
+ public:
+  /// @throws std::invalid_argument if a fixed delay is outside [0, tau_m] or an override names a
+  /// link that is not in the base graph.
+  DelayModel(const DelayModelSpec& spec, const Topology& topology, int tau_m);
+
+  int tau_m() const { return tau_m_; }
+
+  /// tau_ii(t) for agent i.
+  int InternalDelay(StepKey key, int i) const { return Sample(internal_[i], key, DrawStream::kInternalDelay, i); }
+  /// tau_ji(t) for the directed channel `channel` (Topology::ChannelId) from -> to.
+  int ChannelDelay(StepKey key, int channel, int from, int to) const {
+    return Sample(channel_[channel], key, DrawStream::kChannelDelay, ChannelEntity(from, to));
+  }
+
+  /// The law of tau_ii and of channel `channel`, for the analyses.
+  const DelaySpec& internal_law(int i) const { return internal_[i]; }
+  const DelaySpec& channel_law(int channel) const { return channel_[channel]; }
+
+  /// P(delay == l) under `law` for l in 0..tau_m.
+  double Probability(const DelaySpec& law, int l) const;
+
+ private:
+  int Sample(const DelaySpec& law, StepKey key, DrawStream stream, std::uint64_t entity) const {
+    if (law.kind == DelaySpec::Kind::kFixed) return law.steps;
+    return ToIndex(Draw(key, stream, entity), tau_m_ + 1);
+  }
+
+  int tau_m_;
+  std::vector<DelaySpec> internal_;  // per agent
+  std::vector<DelaySpec> channel_;   // per directed channel id
+};
+
+}  // namespace skein::core

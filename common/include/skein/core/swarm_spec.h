@@ -1,0 +1,123 @@
+#pragma once
+/// @file
+/// The plain description of a swarm scenario (agents, gains, topology, link and delay models,
+/// formation, deployment). Pure data with in-class defaults; parsed from YAML by skein/config.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace skein::core {
+
+/// A 3-vector in the world frame W (x, y, z), metres or metres per second as named.
+using Vec3 = std::array<double, 3>;
+
+/// Feedback gains K = [k1, k2] applied per axis (paper: K = I_3 (x) [k1, k2]).
+/// k1 multiplies the position error [1/s^2], k2 the velocity error [1/s].
+struct Gains {
+  double k1 = 0.08;
+  double k2 = 0.13;
+};
+
+/// An undirected, reciprocal base-graph link between agents i and j (0-based, i != j).
+struct Edge {
+  int i = 0;
+  int j = 0;
+};
+
+/// How each undirected link survives from step to step.
+struct LinkModelSpec {
+  enum class Kind { kBernoulli, kGilbertElliott };
+  Kind kind = Kind::kBernoulli;
+  /// Bernoulli: probability that a link is alive at a step, independently per link and step.
+  double p = 1.0;
+  /// Gilbert–Elliott: a two-state (good/bad) Markov chain per link. Survival probability in each
+  /// state, and the per-step transition probabilities good->bad and bad->good.
+  double p_good = 1.0;
+  double p_bad = 0.0;
+  double good_to_bad = 0.0;
+  double bad_to_good = 1.0;
+};
+
+/// One delay law, in steps: either a fixed T, or uniform on {0..tau_m} drawn every step.
+struct DelaySpec {
+  enum class Kind { kFixed, kUniform };
+  Kind kind = Kind::kFixed;
+  int steps = 0;  ///< T for kFixed, 0 <= T <= tau_m.
+};
+
+/// A per-directed-link override of the channel delay law (from -> to, 0-based).
+struct ChannelDelayOverride {
+  int from = 0;
+  int to = 0;
+  DelaySpec delay;
+};
+
+/// Internal delays (per agent, tau_ii) and channel delays (per directed link, tau_ji).
+struct DelayModelSpec {
+  double t_m_s = 0.0;  ///< delay bound t_m [s]; tau_m = ceil(t_m / sigma).
+  DelaySpec internal_default;
+  std::vector<std::optional<DelaySpec>> internal_per_agent;  ///< size N or empty
+  DelaySpec channel_default;
+  std::vector<ChannelDelayOverride> channel_per_link;
+};
+
+/// The desired time-varying formation f_i(t) (position and velocity per axis).
+struct FormationSpec {
+  enum class Kind {
+    kCirclePrinted,     ///< the paper's circle, velocity as a backward difference (as printed)
+    kCircleConsistent,  ///< the same circle with f_x(t+1) = f_x(t) + sigma f_v(t) (default)
+    kLine,              ///< agents on a line: f_i = i * spacing * direction, static
+    kOffsets,           ///< explicit static offsets per agent
+  };
+  Kind kind = Kind::kCircleConsistent;
+  double radius_m = 1.0;      ///< circle radius (paper: 5 sigma = 1 m)
+  int period_steps = 48;      ///< steps per revolution (paper: omega = pi/24 per step)
+  double spacing_m = 1.0;     ///< line spacing
+  Vec3 direction = {1, 0, 0};  ///< line direction (normalised on load)
+  std::vector<Vec3> offsets;  ///< kOffsets: one per agent [m]
+};
+
+/// A deployment trajectory h_i(t) (paper Section III-C, Eq. 21): a straight line from `start` at a
+/// constant velocity that reaches `target` and then holds there.
+struct TrajectorySpec {
+  Vec3 start = {0, 0, 0};     ///< [m]
+  Vec3 target = {0, 0, 0};    ///< [m]
+  Vec3 velocity = {0, 0, 0};  ///< [m/s]; must point from start to target (or be zero)
+};
+
+/// Initial agent states: drawn uniformly from a box by the counter-based random function, or
+/// given explicitly.
+struct InitialStateSpec {
+  enum class Kind { kRandom, kExplicit };
+  Kind kind = Kind::kRandom;
+  double position_range_m = 5.0;  ///< kRandom: each position component uniform in [-r, r]
+  double velocity_range_mps = 0.0;
+  std::vector<Vec3> positions;   ///< kExplicit: one per agent
+  std::vector<Vec3> velocities;  ///< kExplicit: one per agent, or empty for zero
+};
+
+/// Everything that defines a scenario. Agent indices are 0-based here; files use 1..N.
+struct SwarmSpec {
+  std::string name;
+  int num_agents = 0;
+  double sigma_s = 0.2;  ///< time slot sigma [s]
+  Gains gains;
+  std::vector<Edge> edges;
+  LinkModelSpec link;
+  DelayModelSpec delays;
+  FormationSpec formation;
+  std::vector<TrajectorySpec> deployment;  ///< empty: no deployment (h = 0); else one per agent
+  bool delay_compensated = false;  ///< compare delayed samples with r at the sample's own step
+  InitialStateSpec initial;
+  std::uint64_t seed = 1;
+  std::int64_t steps = 1000;
+  double divergence_threshold_m = 1.0e3;  ///< an error above this means divergence
+
+  /// tau_m = ceil(t_m / sigma), with a 1e-9 tolerance so that 0.4 / 0.2 gives 2.
+  int tau_m() const;
+};
+
+}  // namespace skein::core

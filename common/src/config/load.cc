@@ -1,0 +1,606 @@
+#include "skein/config/load.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+namespace skein::config {
+namespace {
+
+std::string FormatMessage(const std::string& source, int line, int column,
+                          const std::string& key_path, const std::string& reason) {
+  std::string out = source;
+  if (line > 0) out += ":" + std::to_string(line) + ":" + std::to_string(column);
+  out += ": ";
+  if (!key_path.empty()) out += key_path + ": ";
+  out += reason;
+  return out;
+}
+
+}  // namespace
+
+ConfigError::ConfigError(std::string source, int line, int column, std::string key_path,
+                         std::string reason)
+    : std::runtime_error(FormatMessage(source, line, column, key_path, reason)),
+      source_(std::move(source)),
+      line_(line),
+      column_(column),
+      key_path_(std::move(key_path)),
+      reason_(std::move(reason)) {}
+
+namespace {
+
+using core::Vec3;
+using Names = std::vector<std::string_view>;
+
+/// The upper bound on num_agents, so that a typo cannot allocate gigabytes.
+constexpr std::int64_t kMaxAgents = 100000;
+
+/// A YAML value together with its key path and the best position to report for it.
+struct Item {
+  YAML::Node node;
+  std::string path;
+  YAML::Mark mark;
+};
+
+std::string Join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string Index(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+std::string List(const Names& names) {
+  std::string out;
+  for (std::string_view name : names) {
+    if (!out.empty()) out += ", ";
+    out += name;
+  }
+  return out;
+}
+
+/// True for a scalar written without quotes (yaml-cpp gives quoted scalars the tag "!").
+bool IsPlainScalar(const YAML::Node& node) { return node.IsScalar() && node.Tag() != "!"; }
+
+/// What a value is, for "expected X, found Y" messages.
+std::string Describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null:
+      return "null";
+    case YAML::NodeType::Scalar:
+      if (!IsPlainScalar(node)) return "the quoted string \"" + node.Scalar() + "\"";
+      return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a sequence of " + std::to_string(node.size()) + " item(s)";
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Undefined:
+      break;
+  }
+  return "nothing";
+}
+
+std::string FormatDouble(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+double Norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+/// Walks the YAML tree and fills a SwarmSpec; every failure throws ConfigError.
+class Parser {
+ public:
+  explicit Parser(std::string source) : source_(std::move(source)) {}
+
+  core::SwarmSpec Parse(const YAML::Node& root) {
+    const Item top{root, "", root.IsNull() ? YAML::Mark::null_mark() : root.Mark()};
+    if (!root.IsMap()) {
+      Fail(top, "the document must be a map of scenario keys, found " + Describe(root));
+    }
+    CheckKeys(top, {"name", "num_agents", "sigma", "gains", "edges", "link_model", "delays",
+                    "formation", "deployment", "delay_compensated", "initial", "seed", "steps",
+                    "divergence_threshold"});
+    core::SwarmSpec spec;
+    if (auto item = Find(top, "name")) spec.name = String(*item);
+    {
+      const Item item = Require(top, "num_agents");
+      spec.num_agents = static_cast<int>(IntegerIn(item, 1, kMaxAgents));
+    }
+    spec.sigma_s = Positive(Require(top, "sigma"));
+    if (auto item = Find(top, "gains")) ParseGains(*item, spec.gains);
+    ParseEdges(Require(top, "edges"), spec);
+    if (auto item = Find(top, "link_model")) ParseLinkModel(*item, spec.link);
+    if (auto item = Find(top, "delays")) ParseDelays(*item, spec);
+    if (auto item = Find(top, "formation")) ParseFormation(*item, spec.num_agents, spec.formation);
+    if (auto item = Find(top, "deployment")) ParseDeployment(*item, spec);
+    if (auto item = Find(top, "delay_compensated")) spec.delay_compensated = Bool(*item);
+    if (auto item = Find(top, "initial")) ParseInitial(*item, spec.num_agents, spec.initial);
+    if (auto item = Find(top, "seed")) spec.seed = Unsigned(*item);
+    if (auto item = Find(top, "steps")) {
+      spec.steps = IntegerIn(*item, 1, std::numeric_limits<std::int64_t>::max());
+    }
+    if (auto item = Find(top, "divergence_threshold")) {
+      spec.divergence_threshold_m = Positive(*item);
+    }
+    return spec;
+  }
+
+ private:
+  // ---- Errors ----------------------------------------------------------------------------------
+
+  [[noreturn]] void Fail(const YAML::Mark& mark, const std::string& path,
+                         const std::string& reason) const {
+    const bool known = !mark.is_null() && mark.line >= 0;
+    throw ConfigError(source_, known ? mark.line + 1 : 0, known ? mark.column + 1 : 0, path,
+                      reason);
+  }
+  [[noreturn]] void Fail(const Item& item, const std::string& reason) const {
+    Fail(item.mark, item.path, reason);
+  }
+
+  // ---- Structure -------------------------------------------------------------------------------
+
+  void ExpectMap(const Item& item) const {
+    if (!item.node.IsMap()) Fail(item, "expected a map, found " + Describe(item.node));
+  }
+
+  /// Requires a map whose keys are distinct plain names from `allowed`. `context` (e.g. "for
+  /// formation kind 'line'") is added to the reason of an unknown key.
+  void CheckKeys(const Item& map, const Names& allowed, const std::string& context = "") const {
+    ExpectMap(map);
+    std::set<std::string> seen;
+    for (const auto& entry : map.node) {
+      const YAML::Node key = entry.first;
+      if (!key.IsScalar()) {
+        Fail(key.Mark(), map.path, "a key must be a name, found " + Describe(key));
+      }
+      const std::string& name = key.Scalar();
+      const std::string path = Join(map.path, name);
+      bool known = false;
+      for (std::string_view a : allowed) known = known || a == name;
+      if (!known) {
+        Fail(key.Mark(), path,
+             "unknown key '" + name + "'" + (context.empty() ? "" : " " + context) +
+                 " (allowed: " + List(allowed) + ")");
+      }
+      if (!seen.insert(name).second) Fail(key.Mark(), path, "duplicate key '" + name + "'");
+    }
+  }
+
+  /// The value under `key` in a map already checked by CheckKeys, or nullopt if absent.
+  std::optional<Item> Find(const Item& map, const std::string& key) const {
+    for (const auto& entry : map.node) {
+      const YAML::Node name = entry.first;
+      const YAML::Node value = entry.second;
+      if (name.IsScalar() && name.Scalar() == key) {
+        // A null value (`key:` with nothing after it) has no useful mark of its own.
+        const YAML::Mark mark = value.IsNull() ? name.Mark() : value.Mark();
+        return Item{value, Join(map.path, key), mark};
+      }
+    }
+    return std::nullopt;
+  }
+
+  Item Require(const Item& map, const std::string& key) const {
+    if (auto item = Find(map, key)) return *item;
+    Fail(map.mark, Join(map.path, key), "required key '" + key + "' is missing");
+  }
+
+  /// The items of a sequence; `what` describes one item, for the error message.
+  std::vector<Item> Elements(const Item& seq, const std::string& what) const {
+    if (!seq.node.IsSequence()) {
+      Fail(seq, "expected a sequence of " + what + ", found " + Describe(seq.node));
+    }
+    std::vector<Item> out;
+    for (std::size_t i = 0; i < seq.node.size(); ++i) {
+      const YAML::Node child = seq.node[i];
+      out.push_back(Item{child, Index(seq.path, i), child.IsNull() ? seq.mark : child.Mark()});
+    }
+    return out;
+  }
+
+  /// As Elements, with exactly one item per agent.
+  std::vector<Item> PerAgent(const Item& seq, int num_agents, const std::string& what) const {
+    std::vector<Item> out = Elements(seq, what);
+    if (out.size() != static_cast<std::size_t>(num_agents)) {
+      Fail(seq, "expected " + std::to_string(num_agents) +
+                    " entries (one per agent, num_agents = " + std::to_string(num_agents) +
+                    "), found " + std::to_string(out.size()));
+    }
+    return out;
+  }
+
+  // ---- Scalars ---------------------------------------------------------------------------------
+
+  const std::string& PlainScalar(const Item& item, const std::string& expected) const {
+    if (!IsPlainScalar(item.node)) {
+      Fail(item, "expected " + expected + ", found " + Describe(item.node));
+    }
+    return item.node.Scalar();
+  }
+
+  std::string String(const Item& item) const {
+    if (!item.node.IsScalar()) Fail(item, "expected a string, found " + Describe(item.node));
+    return item.node.Scalar();
+  }
+
+  bool Bool(const Item& item) const {
+    PlainScalar(item, "true or false");
+    bool value = false;
+    if (!YAML::convert<bool>::decode(item.node, value)) {
+      Fail(item, "expected true or false, found " + Describe(item.node));
+    }
+    return value;
+  }
+
+  double Number(const Item& item) const {
+    PlainScalar(item, "a number");
+    double value = 0.0;
+    if (!YAML::convert<double>::decode(item.node, value)) {
+      Fail(item, "expected a number, found " + Describe(item.node));
+    }
+    if (!std::isfinite(value)) Fail(item, "expected a finite number, found " + Describe(item.node));
+    return value;
+  }
+
+  double Positive(const Item& item) const {
+    const double value = Number(item);
+    if (!(value > 0.0)) Fail(item, "must be > 0, got " + FormatDouble(value));
+    return value;
+  }
+
+  double NonNegative(const Item& item) const {
+    const double value = Number(item);
+    if (value < 0.0) Fail(item, "must be >= 0, got " + FormatDouble(value));
+    return value;
+  }
+
+  double Probability(const Item& item) const {
+    const double value = Number(item);
+    if (value < 0.0 || value > 1.0) {
+      Fail(item, "a probability must be in [0, 1], got " + FormatDouble(value));
+    }
+    return value;
+  }
+
+  std::int64_t IntegerIn(const Item& item, std::int64_t lo, std::int64_t hi) const {
+    const std::string& text = PlainScalar(item, "an integer");
+    std::int64_t value = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec == std::errc::result_out_of_range) Fail(item, "integer '" + text + "' is out of range");
+    if (ec != std::errc() || end != text.data() + text.size()) {
+      Fail(item, "expected an integer, found " + Describe(item.node));
+    }
+    if (value < lo) Fail(item, "must be >= " + std::to_string(lo) + ", got " + text);
+    if (value > hi) Fail(item, "must be <= " + std::to_string(hi) + ", got " + text);
+    return value;
+  }
+
+  int Int(const Item& item, int lo, int hi = std::numeric_limits<int>::max()) const {
+    return static_cast<int>(IntegerIn(item, lo, hi));
+  }
+
+  std::uint64_t Unsigned(const Item& item) const {
+    const std::string& text = PlainScalar(item, "a non-negative integer");
+    std::uint64_t value = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec == std::errc::result_out_of_range) Fail(item, "integer '" + text + "' is out of range");
+    if (ec != std::errc() || end != text.data() + text.size()) {
+      Fail(item, "expected a non-negative integer, found " + Describe(item.node));
+    }
+    return value;
+  }
+
+  /// An agent id 1..N in the file, returned 0-based.
+  int AgentId(const Item& item, int num_agents) const {
+    const std::int64_t id = [&] {
+      const std::string& text = PlainScalar(item, "an agent id");
+      std::int64_t value = 0;
+      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+      if (ec != std::errc() || end != text.data() + text.size()) {
+        Fail(item, "expected an agent id (an integer), found " + Describe(item.node));
+      }
+      return value;
+    }();
+    if (id < 1 || id > num_agents) {
+      Fail(item, "agent " + item.node.Scalar() + " does not exist (agent ids are 1.." +
+                     std::to_string(num_agents) + ")");
+    }
+    return static_cast<int>(id - 1);
+  }
+
+  /// The kind of a section: one of `kinds`, or `fallback` if the key is absent and fallback is set.
+  std::string Kind(const Item& map, const Names& kinds, const char* fallback) const {
+    ExpectMap(map);
+    const std::optional<Item> item = Find(map, "kind");
+    if (!item) {
+      if (fallback != nullptr) return fallback;
+      Fail(map.mark, Join(map.path, "kind"), "required key 'kind' is missing");
+    }
+    const std::string& kind = PlainScalar(*item, "one of " + List(kinds));
+    for (std::string_view k : kinds) {
+      if (k == kind) return kind;
+    }
+    Fail(*item, "unknown kind '" + kind + "' (allowed: " + List(kinds) + ")");
+  }
+
+  Vec3 Vector3(const Item& item) const {
+    const std::vector<Item> xs = Elements(item, "3 numbers [x, y, z]");
+    if (xs.size() != 3) {
+      Fail(item, "expected 3 numbers [x, y, z], found " + std::to_string(xs.size()));
+    }
+    return {Number(xs[0]), Number(xs[1]), Number(xs[2])};
+  }
+
+  std::vector<Vec3> Vectors(const Item& seq, int num_agents) const {
+    std::vector<Vec3> out;
+    for (const Item& item : PerAgent(seq, num_agents, "[x, y, z] vectors")) {
+      out.push_back(Vector3(item));
+    }
+    return out;
+  }
+
+  // ---- Sections --------------------------------------------------------------------------------
+
+  void ParseGains(const Item& map, core::Gains& gains) const {
+    CheckKeys(map, {"k1", "k2"});
+    if (auto item = Find(map, "k1")) gains.k1 = Number(*item);
+    if (auto item = Find(map, "k2")) gains.k2 = Number(*item);
+  }
+
+  void ParseEdges(const Item& seq, core::SwarmSpec& spec) const {
+    std::set<std::pair<int, int>> seen;
+    for (const Item& item : Elements(seq, "edges [i, j]")) {
+      const std::vector<Item> ends = Elements(item, "2 agent ids [i, j]");
+      if (ends.size() != 2) {
+        Fail(item, "an edge must be 2 agent ids [i, j], found " + std::to_string(ends.size()));
+      }
+      const int i = AgentId(ends[0], spec.num_agents);
+      const int j = AgentId(ends[1], spec.num_agents);
+      if (i == j) Fail(item, "self-loop: an edge must join two different agents");
+      if (!seen.insert({std::min(i, j), std::max(i, j)}).second) {
+        Fail(item, "duplicate edge between agents " + std::to_string(i + 1) + " and " +
+                       std::to_string(j + 1) + " (edges are undirected)");
+      }
+      spec.edges.push_back(core::Edge{i, j});
+    }
+  }
+
+  void ParseLinkModel(const Item& map, core::LinkModelSpec& link) const {
+    const std::string kind = Kind(map, {"bernoulli", "gilbert_elliott"}, "bernoulli");
+    if (kind == "bernoulli") {
+      link.kind = core::LinkModelSpec::Kind::kBernoulli;
+      CheckKeys(map, {"kind", "p"}, "for link_model kind 'bernoulli'");
+      if (auto item = Find(map, "p")) link.p = Probability(*item);
+    } else {
+      link.kind = core::LinkModelSpec::Kind::kGilbertElliott;
+      CheckKeys(map, {"kind", "p_good", "p_bad", "good_to_bad", "bad_to_good"},
+                "for link_model kind 'gilbert_elliott'");
+      if (auto item = Find(map, "p_good")) link.p_good = Probability(*item);
+      if (auto item = Find(map, "p_bad")) link.p_bad = Probability(*item);
+      if (auto item = Find(map, "good_to_bad")) link.good_to_bad = Probability(*item);
+      if (auto item = Find(map, "bad_to_good")) link.bad_to_good = Probability(*item);
+    }
+  }
+
+  /// A delay law in `map`, which may also hold the keys `extra` (checked by the caller).
+  core::DelaySpec DelayLaw(const Item& map, int tau_m, const core::SwarmSpec& spec,
+                           Names extra = {}) const {
+    core::DelaySpec law;
+    const std::string kind = Kind(map, {"uniform", "fixed"}, nullptr);
+    extra.push_back("kind");
+    if (kind == "uniform") {
+      law.kind = core::DelaySpec::Kind::kUniform;
+      CheckKeys(map, extra, "for delay kind 'uniform' (uniform on {0..tau_m})");
+      return law;
+    }
+    law.kind = core::DelaySpec::Kind::kFixed;
+    extra.push_back("steps");
+    CheckKeys(map, extra, "for delay kind 'fixed'");
+    const Item steps = Require(map, "steps");
+    law.steps = Int(steps, 0);
+    if (law.steps > tau_m) {
+      Fail(steps, "fixed delay of " + std::to_string(law.steps) +
+                      " steps exceeds tau_m = " + std::to_string(tau_m) +
+                      " (ceil(t_m / sigma) with t_m = " + FormatDouble(spec.delays.t_m_s) +
+                      " s, sigma = " + FormatDouble(spec.sigma_s) + " s)");
+    }
+    return law;
+  }
+
+  void ParseDelays(const Item& map, core::SwarmSpec& spec) const {
+    CheckKeys(map, {"t_m", "internal", "channel"});
+    if (auto item = Find(map, "t_m")) spec.delays.t_m_s = NonNegative(*item);
+    const int tau_m = spec.tau_m();
+    if (auto internal = Find(map, "internal")) {
+      CheckKeys(*internal, {"default", "per_agent"});
+      if (auto item = Find(*internal, "default")) {
+        spec.delays.internal_default = DelayLaw(*item, tau_m, spec);
+      }
+      if (auto per_agent = Find(*internal, "per_agent")) {
+        ExpectMap(*per_agent);
+        if (per_agent->node.size() > 0) {
+          spec.delays.internal_per_agent.assign(static_cast<std::size_t>(spec.num_agents),
+                                                std::nullopt);
+        }
+        for (const auto& entry : per_agent->node) {
+          const YAML::Node id = entry.first;
+          const YAML::Node value = entry.second;
+          const std::string path =
+              id.IsScalar() ? Join(per_agent->path, id.Scalar()) : per_agent->path;
+          const int agent = AgentId(Item{id, path, id.Mark()}, spec.num_agents);
+          auto& slot = spec.delays.internal_per_agent[static_cast<std::size_t>(agent)];
+          if (slot) Fail(id.Mark(), path, "duplicate entry for agent " + id.Scalar());
+          const YAML::Mark mark = value.IsNull() ? id.Mark() : value.Mark();
+          slot = DelayLaw(Item{value, path, mark}, tau_m, spec);
+        }
+      }
+    }
+    if (auto channel = Find(map, "channel")) {
+      CheckKeys(*channel, {"default", "per_link"});
+      if (auto item = Find(*channel, "default")) {
+        spec.delays.channel_default = DelayLaw(*item, tau_m, spec);
+      }
+      if (auto per_link = Find(*channel, "per_link")) {
+        std::set<std::pair<int, int>> seen;
+        for (const Item& entry : Elements(*per_link, "{from, to, kind[, steps]} maps")) {
+          core::ChannelDelayOverride link;
+          link.delay = DelayLaw(entry, tau_m, spec, {"from", "to"});
+          const Item from = Require(entry, "from");
+          const Item to = Require(entry, "to");
+          link.from = AgentId(from, spec.num_agents);
+          link.to = AgentId(to, spec.num_agents);
+          if (link.from == link.to) Fail(to, "a channel must join two different agents");
+          bool in_graph = false;
+          for (const core::Edge& e : spec.edges) {
+            in_graph = in_graph || (e.i == link.from && e.j == link.to) ||
+                       (e.i == link.to && e.j == link.from);
+          }
+          const std::string name =
+              std::to_string(link.from + 1) + " -> " + std::to_string(link.to + 1);
+          if (!in_graph) {
+            Fail(entry, "channel " + name + " is not a link of the base graph (edges)");
+          }
+          if (!seen.insert({link.from, link.to}).second) {
+            Fail(entry, "duplicate override for channel " + name);
+          }
+          spec.delays.channel_per_link.push_back(link);
+        }
+      }
+    }
+  }
+
+  void ParseFormation(const Item& map, int num_agents, core::FormationSpec& formation) const {
+    using K = core::FormationSpec::Kind;
+    const std::string kind =
+        Kind(map, {"circle_printed", "circle_consistent", "line", "offsets"}, "circle_consistent");
+    const std::string context = "for formation kind '" + kind + "'";
+    if (kind == "circle_printed" || kind == "circle_consistent") {
+      formation.kind = kind == "circle_printed" ? K::kCirclePrinted : K::kCircleConsistent;
+      CheckKeys(map, {"kind", "radius", "period_steps"}, context);
+      if (auto item = Find(map, "radius")) formation.radius_m = Positive(*item);
+      if (auto item = Find(map, "period_steps")) formation.period_steps = Int(*item, 2);
+    } else if (kind == "line") {
+      formation.kind = K::kLine;
+      CheckKeys(map, {"kind", "spacing", "direction"}, context);
+      if (auto item = Find(map, "spacing")) formation.spacing_m = Positive(*item);
+      if (auto item = Find(map, "direction")) {
+        const Vec3 d = Vector3(*item);
+        const double norm = Norm(d);
+        if (!(norm > 0.0)) Fail(*item, "the line direction must be non-zero");
+        formation.direction = {d[0] / norm, d[1] / norm, d[2] / norm};
+      }
+    } else {
+      formation.kind = K::kOffsets;
+      CheckKeys(map, {"kind", "offsets"}, context);
+      formation.offsets = Vectors(Require(map, "offsets"), num_agents);
+    }
+  }
+
+  void ParseDeployment(const Item& seq, core::SwarmSpec& spec) const {
+    for (const Item& entry : PerAgent(seq, spec.num_agents, "{start, target, velocity} maps")) {
+      CheckKeys(entry, {"start", "target", "velocity"});
+      core::TrajectorySpec t;
+      t.start = Vector3(Require(entry, "start"));
+      t.target = Vector3(Require(entry, "target"));
+      const Item velocity = Require(entry, "velocity");
+      t.velocity = Vector3(velocity);
+      const Vec3 d = {t.target[0] - t.start[0], t.target[1] - t.start[1], t.target[2] - t.start[2]};
+      const double d_norm = Norm(d);
+      const double v_norm = Norm(t.velocity);
+      const double scale = std::max({1.0, Norm(t.start), Norm(t.target)});
+      if (v_norm == 0.0) {
+        if (d_norm > 1e-9 * scale) {
+          Fail(velocity, "a zero velocity never reaches the target; it needs target == start");
+        }
+      } else if (d_norm <= 1e-9 * scale) {
+        Fail(velocity, "target == start, so the velocity must be zero");
+      } else {
+        const Vec3& v = t.velocity;
+        const Vec3 cross = {v[1] * d[2] - v[2] * d[1], v[2] * d[0] - v[0] * d[2],
+                            v[0] * d[1] - v[1] * d[0]};
+        const double dot = v[0] * d[0] + v[1] * d[1] + v[2] * d[2];
+        if (Norm(cross) > 1e-3 * v_norm * d_norm || dot <= 0.0) {
+          Fail(velocity,
+               "the velocity must point from start towards target (parallel to "
+               "target - start, relative tolerance 1e-3)");
+        }
+      }
+      spec.deployment.push_back(t);
+    }
+  }
+
+  void ParseInitial(const Item& map, int num_agents, core::InitialStateSpec& initial) const {
+    const std::string kind = Kind(map, {"random", "explicit"}, "random");
+    if (kind == "random") {
+      initial.kind = core::InitialStateSpec::Kind::kRandom;
+      CheckKeys(map, {"kind", "position_range", "velocity_range"}, "for initial kind 'random'");
+      if (auto item = Find(map, "position_range")) initial.position_range_m = NonNegative(*item);
+      if (auto item = Find(map, "velocity_range")) initial.velocity_range_mps = NonNegative(*item);
+    } else {
+      initial.kind = core::InitialStateSpec::Kind::kExplicit;
+      CheckKeys(map, {"kind", "positions", "velocities"}, "for initial kind 'explicit'");
+      initial.positions = Vectors(Require(map, "positions"), num_agents);
+      if (auto item = Find(map, "velocities")) initial.velocities = Vectors(*item, num_agents);
+    }
+  }
+
+  std::string source_;
+};
+
+}  // namespace
+
+core::SwarmSpec ParseSwarmSpec(const std::string& yaml_text, const std::string& source_name) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(yaml_text);
+  } catch (const YAML::Exception& e) {
+    const bool known = !e.mark.is_null() && e.mark.line >= 0;
+    throw ConfigError(source_name, known ? e.mark.line + 1 : 0, known ? e.mark.column + 1 : 0, "",
+                      "YAML syntax error: " + e.msg);
+  }
+  if (documents.size() > 1) {
+    throw ConfigError(source_name, 0, 0, "",
+                      "expected one YAML document, found " + std::to_string(documents.size()));
+  }
+  return Parser(source_name).Parse(documents.empty() ? YAML::Node() : documents.front());
+}
+
+core::SwarmSpec LoadSwarmSpec(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw ConfigError(path, 0, 0, "", "cannot open scenario file: no such file");
+  }
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ConfigError(path, 0, 0, "", "cannot read scenario file: it is a directory");
+  }
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ConfigError(path, 0, 0, "",
+                      std::string("cannot open scenario file: ") +
+                          (errno != 0 ? std::strerror(errno) : "unreadable"));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ConfigError(path, 0, 0, "", "cannot read scenario file");
+  return ParseSwarmSpec(text.str(), path);
+}
+
+}  // namespace skein::config

@@ -1,0 +1,48 @@
+#include "skein/core/link_model.h"
+
+#include <stdexcept>
+
+namespace skein::core {
+
+LinkModel::LinkModel(const LinkModelSpec& spec, const Topology& topology, std::uint64_t seed)
+    : spec_(spec), seed_(seed), bad_(topology.num_edges(), 0) {
+  for (const Edge& e : topology.edges()) entity_.push_back(LinkEntity(e.i, e.j));
+}
+
+double LinkModel::StationarySurvival(const LinkModelSpec& spec) {
+  if (spec.kind == LinkModelSpec::Kind::kBernoulli) return spec.p;
+  const double rate = spec.good_to_bad + spec.bad_to_good;
+  const double pi_bad = rate > 0.0 ? spec.good_to_bad / rate : 0.0;
+  return (1.0 - pi_bad) * spec.p_good + pi_bad * spec.p_bad;
+}
+
+void LinkModel::Step(std::int64_t step, std::vector<std::uint8_t>* alive) {
+  const StepKey key = MakeStepKey(seed_, step);
+  alive->resize(entity_.size());
+  if (spec_.kind == LinkModelSpec::Kind::kBernoulli) {
+    for (std::size_t e = 0; e < entity_.size(); ++e) {
+      (*alive)[e] = ToUnit(Draw(key, DrawStream::kLinkSurvival, entity_[e])) < spec_.p;
+    }
+    return;
+  }
+  if (step != next_step_) {
+    throw std::logic_error("LinkModel: Gilbert-Elliott links must be stepped in order");
+  }
+  ++next_step_;
+  const double rate = spec_.good_to_bad + spec_.bad_to_good;
+  const double pi_bad = rate > 0.0 ? spec_.good_to_bad / rate : 0.0;
+  for (std::size_t e = 0; e < entity_.size(); ++e) {
+    const double u = ToUnit(Draw(key, DrawStream::kLinkTransition, entity_[e]));
+    if (step == 0) {
+      bad_[e] = u < pi_bad;  // start in the stationary distribution
+    } else if (bad_[e]) {
+      bad_[e] = !(u < spec_.bad_to_good);
+    } else {
+      bad_[e] = u < spec_.good_to_bad;
+    }
+    const double p = bad_[e] ? spec_.p_bad : spec_.p_good;
+    (*alive)[e] = ToUnit(Draw(key, DrawStream::kLinkSurvival, entity_[e])) < p;
+  }
+}
+
+}  // namespace skein::core

@@ -1,0 +1,53 @@
+#include "skein/core/reference.h"
+
+namespace skein::core {
+
+ReferenceModel::ReferenceModel(const SwarmSpec& spec)
+    : num_agents_(spec.num_agents),
+      sigma_s_(spec.sigma_s),
+      printed_(spec.formation.kind == FormationSpec::Kind::kCirclePrinted),
+      formation_(spec.formation, spec.num_agents, spec.sigma_s) {
+  for (const TrajectorySpec& t : spec.deployment) trajectories_.emplace_back(t, spec.sigma_s);
+}
+
+Reference ReferenceModel::Combine(int i, std::int64_t step, const Vec3& p_now,
+                                  const Vec3& p_other) const {
+  // p_other is P(t-1) for the printed circle and P(t+1) otherwise (see Formation).
+  Reference r;
+  r.pos = p_now;
+  if (!formation_.is_static()) {
+    for (int a = 0; a < 3; ++a) {
+      r.vel[a] = printed_ ? (p_now[a] - p_other[a]) / sigma_s_ : (p_other[a] - p_now[a]) / sigma_s_;
+    }
+  }
+  if (!trajectories_.empty()) {
+    const Reference h = trajectories_[i].At(step);
+    for (int a = 0; a < 3; ++a) {
+      r.pos[a] += h.pos[a];
+      r.vel[a] += h.vel[a];
+    }
+  }
+  return r;
+}
+
+Reference ReferenceModel::At(int i, std::int64_t step) const {
+  const Vec3 now = formation_.Position(i, formation_.PhaseAt(step));
+  const Vec3 other = formation_.Position(i, formation_.PhaseAt(printed_ ? step - 1 : step + 1));
+  return Combine(i, step, now, other);
+}
+
+void ReferenceModel::FillAll(std::int64_t step, std::vector<Reference>* out) const {
+  out->resize(num_agents_);
+  const CirclePhase now = formation_.PhaseAt(step);
+  const CirclePhase other = formation_.PhaseAt(printed_ ? step - 1 : step + 1);
+  for (int i = 0; i < num_agents_; ++i) {
+    (*out)[i] = Combine(i, step, formation_.Position(i, now), formation_.Position(i, other));
+  }
+}
+
+Vec3 ReferenceModel::Feedforward(const Reference& now, const Reference& next) const {
+  return {(next.vel[0] - now.vel[0]) / sigma_s_, (next.vel[1] - now.vel[1]) / sigma_s_,
+          (next.vel[2] - now.vel[2]) / sigma_s_};
+}
+
+}  // namespace skein::core

@@ -1,0 +1,124 @@
+#include "skein/core/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "skein/core/random.h"
+
+namespace skein::core {
+
+std::vector<AgentState> MakeInitialStates(const SwarmSpec& spec) {
+  std::vector<AgentState> out(spec.num_agents);
+  const InitialStateSpec& init = spec.initial;
+  if (init.kind == InitialStateSpec::Kind::kExplicit) {
+    for (int i = 0; i < spec.num_agents; ++i) {
+      out[i].pos = init.positions[i];
+      if (!init.velocities.empty()) out[i].vel = init.velocities[i];
+    }
+    return out;
+  }
+  const StepKey key = MakeStepKey(spec.seed, 0);
+  for (int i = 0; i < spec.num_agents; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      const auto entity = (static_cast<std::uint64_t>(i) << 8);
+      const double up = ToUnit(Draw(key, DrawStream::kInitialState, entity | a));
+      const double uv = ToUnit(Draw(key, DrawStream::kInitialState, entity | (a + 3)));
+      out[i].pos[a] = (2.0 * up - 1.0) * init.position_range_m;
+      out[i].vel[a] = (2.0 * uv - 1.0) * init.velocity_range_mps;
+    }
+  }
+  return out;
+}
+
+Simulator::Simulator(const SwarmSpec& spec)
+    : spec_(spec),
+      topology_(spec.num_agents, spec.edges),
+      network_(spec_, topology_),
+      reference_(spec_),
+      tau_m_(spec.tau_m()),
+      states_(MakeInitialStates(spec)),
+      next_states_(states_.size()),
+      history_(spec.num_agents, StateHistory(spec.tau_m())),
+      ref_ring_(static_cast<std::size_t>(spec.tau_m()) + 3),
+      inputs_(spec.num_agents),
+      scratch_(static_cast<std::size_t>(topology_.max_degree())) {
+  for (int i = 0; i < spec.num_agents; ++i) {
+    history_[i].Put(0, states_[i]);
+    history_[i].FillBefore(0, states_[i]);
+  }
+  for (std::int64_t s = -tau_m_; s <= 1; ++s) reference_.FillAll(s, &RefSlot(s));
+  view_.topology = &topology_;
+  view_.network = &realization_;
+}
+
+std::vector<Reference>& Simulator::RefSlot(std::int64_t step) {
+  const auto n = static_cast<std::int64_t>(ref_ring_.size());
+  return ref_ring_[static_cast<std::size_t>((step % n + n) % n)];
+}
+
+const std::vector<Reference>& Simulator::RefsAt(std::int64_t step) const {
+  return const_cast<Simulator*>(this)->RefSlot(step);
+}
+
+const StepView& Simulator::Step() {
+  const std::int64_t t = step_;
+  network_.Draw(t, &realization_);
+  const std::vector<Reference>& r_now = RefsAt(t);
+  const std::vector<Reference>& r_next = RefsAt(t + 1);
+  const bool compensated = spec_.delay_compensated;
+  const int n = topology_.num_agents();
+  for (int i = 0; i < n; ++i) {
+    const int tau_ii = realization_.internal_delay[i];
+    ControlSample self;
+    // The own history always holds [t - tau_m, t]; FillBefore covers t < 0.
+    history_[i].Lookup(t, tau_ii, &self.state);
+    self.ref = compensated ? RefsAt(t - tau_ii)[i] : r_now[i];
+    std::size_t count = 0;
+    const int* nb = topology_.neighbours_begin(i);
+    const int* ne = topology_.neighbour_edges_begin(i);
+    for (int k = 0; k < topology_.degree(i); ++k) {
+      const int e = ne[k];
+      if (!realization_.link_alive[e]) continue;
+      const int j = nb[k];
+      const int tau_ji = realization_.channel_delay[Topology::ChannelId(e, j, i)];
+      ControlSample& s = scratch_[count];
+      if (history_[j].Lookup(t, tau_ji, &s.state) != SampleStatus::kOk) continue;  // link down
+      s.ref = compensated ? RefsAt(t - tau_ji)[j] : r_now[j];
+      ++count;
+    }
+    const Vec3 ff = reference_.Feedforward(r_now[i], r_next[i]);
+    inputs_[i] = CalcControlInput(spec_.gains, self, std::span(scratch_.data(), count), ff);
+    next_states_[i] = StepModel(states_[i], inputs_[i], spec_.sigma_s);
+  }
+  std::swap(states_, next_states_);  // states_ = xi(t+1); next_states_ keeps xi(t) for the view
+  view_.step = t;
+  view_.states = next_states_;
+  view_.refs = r_now;
+  view_.inputs = inputs_;
+  for (int i = 0; i < n; ++i) history_[i].Put(t + 1, states_[i]);
+  step_ = t + 1;
+  // r(t + 2) replaces r(t - tau_m - 1); r(t) stays valid for the returned view.
+  reference_.FillAll(t + 2, &RefSlot(t + 2));
+  return view_;
+}
+
+SimulationSummary RunSimulation(const SwarmSpec& spec,
+                                const std::function<void(const StepView&)>& observer) {
+  Simulator sim(spec);
+  SummaryBuilder summary(spec.num_agents, spec.steps, spec.divergence_threshold_m);
+  const int links_total = sim.topology().num_edges();
+  for (std::int64_t t = 0; t < spec.steps; ++t) {
+    const StepView& v = sim.Step();
+    const int alive = static_cast<int>(
+        std::count(v.network->link_alive.begin(), v.network->link_alive.end(), std::uint8_t{1}));
+    summary.Add(v.step, v.states, v.refs, alive, links_total);
+    if (observer) observer(v);
+    const bool finite = std::all_of(v.states.begin(), v.states.end(), [](const AgentState& s) {
+      return std::isfinite(s.pos[0]) && std::isfinite(s.pos[1]) && std::isfinite(s.pos[2]);
+    });
+    if (!finite) break;
+  }
+  return summary.Finish();
+}
+
+}  // namespace skein::core
