@@ -46,16 +46,46 @@ add_library(skein_core
   common/src/core/mean_square.cc
   common/src/core/lyapunov.cc
   common/src/core/algorithm1.cc
+  common/src/core/sample_check.cc
+  common/src/core/agent_controller.cc
+  common/src/core/link_relay.cc
+  common/src/core/gain_gate.cc
 )
 target_include_directories(skein_core PUBLIC common/include)
 target_link_libraries(skein_core PUBLIC Eigen3::Eigen PRIVATE skein_warnings)
 
 # --- Config: the only place yaml-cpp appears --------------------------------------------------
-add_library(skein_config common/src/config/load.cc)
+add_library(skein_config common/src/config/load.cc common/src/config/yaml_reader.cc
+  common/src/config/qos.cc common/src/config/netem_change.cc)
 target_link_libraries(skein_config PUBLIC skein_core PRIVATE yaml-cpp skein_warnings)
 
+# --- Wire types: generated at build time by fastddsgen (never committed) ------------------------
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+set(SKEIN_IDL_OUT ${CMAKE_BINARY_DIR}/idl_gen)
+set(SKEIN_IDL_SOURCES ${SKEIN_IDL_OUT}/skein.cxx ${SKEIN_IDL_OUT}/skeinPubSubTypes.cxx
+  ${SKEIN_IDL_OUT}/skeinTypeObject.cxx)
+add_custom_command(
+  OUTPUT ${SKEIN_IDL_SOURCES} ${SKEIN_IDL_OUT}/skein.h ${SKEIN_IDL_OUT}/skeinPubSubTypes.h
+    ${SKEIN_IDL_OUT}/skeinTypeObject.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${SKEIN_IDL_OUT}
+  COMMAND ${FASTDDSGEN} -typeobject -replace -d ${SKEIN_IDL_OUT} ${CMAKE_SOURCE_DIR}/idl/skein.idl
+  DEPENDS ${CMAKE_SOURCE_DIR}/idl/skein.idl
+  COMMENT "fastddsgen -typeobject idl/skein.idl"
+  VERBATIM)
+add_library(skein_msgs STATIC ${SKEIN_IDL_SOURCES})
+target_include_directories(skein_msgs SYSTEM PUBLIC ${SKEIN_IDL_OUT})
+target_link_libraries(skein_msgs PUBLIC fastrtps fastcdr)
+set_target_properties(skein_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# --- DDS wiring shared by agent, netem and ground station (the only Fast DDS includes) ---------
+add_library(skein_dds common/src/dds/participant.cc common/src/dds/topics.cc common/src/dds/convert.cc)
+target_link_libraries(skein_dds PUBLIC skein_core skein_config skein_msgs PRIVATE skein_warnings)
+
 # --- Tools ------------------------------------------------------------------------------------
-add_library(skein_cli common/src/cli/args.cc common/src/cli/output.cc common/src/cli/run_output.cc)
+add_library(skein_cli common/src/cli/args.cc common/src/cli/output.cc common/src/cli/run_output.cc
+  common/src/cli/process.cc common/src/cli/common_options.cc)
 target_link_libraries(skein_cli PUBLIC skein_core PRIVATE skein_warnings)
 
 add_executable(skein-sim common/tools/skein_sim.cc)
@@ -78,7 +108,10 @@ set(SKEIN_TEST_SOURCES
   tests/core/delay_margin_test.cc
   tests/core/mean_square_test.cc
   tests/core/paper_reproduction_test.cc
+  tests/core/agent_controller_test.cc
+  tests/core/sample_check_test.cc
   tests/config/load_test.cc
+  tests/config/qos_test.cc
 )
 add_executable(skein_tests ${SKEIN_TEST_SOURCES})
 target_link_libraries(skein_tests PRIVATE skein_core skein_config GTest::gtest_main skein_warnings)
@@ -99,3 +132,19 @@ if(SKEIN_BUILD_BENCHMARKS)
   target_link_libraries(skein_bench PRIVATE skein_core skein_config benchmark::benchmark_main skein_warnings)
   target_compile_definitions(skein_bench PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
 endif()
+
+# --- Processes ---------------------------------------------------------------------------------
+add_executable(skein_agent agent/main.cc agent/agent_node.cc)
+target_link_libraries(skein_agent PRIVATE skein_dds skein_cli skein_warnings)
+add_executable(skein_netem netem/main.cc netem/netem_node.cc)
+target_link_libraries(skein_netem PRIVATE skein_dds skein_cli skein_warnings)
+
+# --- Real-process DDS tests (label "dds"); each uses its own DDS domain ------------------------
+add_executable(skein_inject tests/dds/inject.cc)
+target_link_libraries(skein_inject PRIVATE skein_dds skein_cli skein_warnings)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(t lockstep_bitexact realtime bad_samples stale_and_dead config_errors)
+  add_test(NAME dds.${t} COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/dds/${t}_test.py)
+  set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 600 RUN_SERIAL TRUE
+    ENVIRONMENT "SKEIN_BUILD_DIR=${CMAKE_BINARY_DIR}")
+endforeach()

@@ -12,7 +12,7 @@
 #include "skein/cli/run_output.h"
 #include "skein/config/load.h"
 #include "skein/core/simulator.h"
-#include "skein/core/stability.h"
+#include "skein/core/gain_gate.h"
 
 namespace {
 

@@ -22,19 +22,34 @@ StatesCsvWriter::StatesCsvWriter(const std::string& path, double sigma_s)
 }
 
 void StatesCsvWriter::Write(const core::StepView& v) {
+  StateRow row;
+  row.step = v.step;
   for (std::size_t i = 0; i < v.states.size(); ++i) {
-    const auto& s = v.states[i];
-    const auto& r = v.refs[i];
-    const auto& u = v.inputs[i];
-    out_ << v.step << ',' << static_cast<double>(v.step) * sigma_s_ << ',' << i + 1;
-    for (int a = 0; a < 3; ++a) out_ << ',' << s.pos[a];
-    for (int a = 0; a < 3; ++a) out_ << ',' << s.vel[a];
-    for (int a = 0; a < 3; ++a) out_ << ',' << r.pos[a];
-    for (int a = 0; a < 3; ++a) out_ << ',' << r.vel[a];
-    for (int a = 0; a < 3; ++a) out_ << ',' << s.pos[a] - r.pos[a];
-    for (int a = 0; a < 3; ++a) out_ << ',' << u[a];
-    out_ << ',' << v.network->internal_delay[i] << '\n';
+    row.agent_id = static_cast<int>(i) + 1;
+    row.state = v.states[i];
+    row.ref = v.refs[i];
+    row.input = v.inputs[i];
+    row.internal_delay = v.network->internal_delay[i];
+    WriteRow(row);
   }
+}
+
+void StatesCsvWriter::WriteRow(const StateRow& row) {
+  const auto& s = row.state;
+  const auto& r = row.ref;
+  out_ << row.step << ',' << static_cast<double>(row.step) * sigma_s_ << ',' << row.agent_id;
+  for (int a = 0; a < 3; ++a) out_ << ',' << s.pos[a];
+  for (int a = 0; a < 3; ++a) out_ << ',' << s.vel[a];
+  for (int a = 0; a < 3; ++a) out_ << ',' << r.pos[a];
+  for (int a = 0; a < 3; ++a) out_ << ',' << r.vel[a];
+  for (int a = 0; a < 3; ++a) out_ << ',' << s.pos[a] - r.pos[a];
+  for (int a = 0; a < 3; ++a) {
+    out_ << ',';
+    if (row.input) out_ << (*row.input)[a];
+  }
+  out_ << ',';
+  if (row.internal_delay) out_ << *row.internal_delay;
+  out_ << '\n';
 }
 
 LinksCsvWriter::LinksCsvWriter(const std::string& path) : out_(OpenOrThrow(path)) {
@@ -43,19 +58,28 @@ LinksCsvWriter::LinksCsvWriter(const std::string& path) : out_(OpenOrThrow(path)
 
 void LinksCsvWriter::Write(const core::StepView& v) {
   const auto& edges = v.topology->edges();
+  LinkRow row;
+  row.step = v.step;
   for (std::size_t e = 0; e < edges.size(); ++e) {
     const int i = edges[e].i, j = edges[e].j;
-    const bool alive = v.network->link_alive[e] != 0;
     const int ei = static_cast<int>(e);
-    out_ << v.step << ',' << i + 1 << ',' << j + 1 << ',' << (alive ? 1 : 0) << ',';
-    if (alive) {
-      out_ << v.network->channel_delay[core::Topology::ChannelId(ei, i, j)] << ','
-           << v.network->channel_delay[core::Topology::ChannelId(ei, j, i)];
-    } else {
-      out_ << ',';
-    }
-    out_ << '\n';
+    row.i = i + 1;
+    row.j = j + 1;
+    row.alive = v.network->link_alive[e] != 0;
+    row.delay_ij = v.network->channel_delay[core::Topology::ChannelId(ei, i, j)];
+    row.delay_ji = v.network->channel_delay[core::Topology::ChannelId(ei, j, i)];
+    WriteRow(row);
   }
+}
+
+void LinksCsvWriter::WriteRow(const LinkRow& row) {
+  out_ << row.step << ',' << row.i << ',' << row.j << ',' << (row.alive ? 1 : 0) << ',';
+  if (row.alive) {
+    out_ << row.delay_ij << ',' << row.delay_ji;
+  } else {
+    out_ << ',';
+  }
+  out_ << '\n';
 }
 
 void WriteSummaryJson(JsonWriter& w, const core::SimulationSummary& s) {
@@ -87,19 +111,23 @@ void WriteSummaryJson(JsonWriter& w, const core::SimulationSummary& s) {
 
 std::string FormatSummary(const core::SimulationSummary& s) {
   std::ostringstream os;
-  char buf[256];
+  // Large enough for any %f of a double (about 310 characters), so nothing is ever truncated.
+  char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "steps %lld, agents %d, links alive %.1f%%\n"
                 "RMS formation error over the last 20%% (steps %lld..%lld): %.6g m\n"
                 "max error in that window: %.6g m; over the run: %.6g m; final RMS: %.6g m\n"
-                "tail growth: %.3g per step; %s\n",
+                "tail growth: %.3g per step; ",
                 static_cast<long long>(s.steps), s.num_agents, 100.0 * s.links_alive_fraction,
                 static_cast<long long>(s.tail_start_step), static_cast<long long>(s.steps - 1),
                 s.rms_error_tail_m, s.max_error_tail_m, s.max_error_m, s.final_rms_error_m,
-                s.tail_growth_per_step,
-                s.diverged ? ("DIVERGED at step " + std::to_string(s.divergence_step)).c_str()
-                           : "no divergence");
+                s.tail_growth_per_step);
   os << buf;
+  if (s.diverged) {
+    os << "DIVERGED at step " << s.divergence_step << '\n';
+  } else {
+    os << "no divergence\n";
+  }
   return os.str();
 }
 

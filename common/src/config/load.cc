@@ -1,22 +1,19 @@
 #include "skein/config/load.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <optional>
 #include <set>
-#include <sstream>
-#include <string_view>
+#include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
+
+#include "yaml_reader.h"
 
 namespace skein::config {
 namespace {
@@ -24,7 +21,13 @@ namespace {
 std::string FormatMessage(const std::string& source, int line, int column,
                           const std::string& key_path, const std::string& reason) {
   std::string out = source;
-  if (line > 0) out += ":" + std::to_string(line) + ":" + std::to_string(column);
+  if (line > 0) {
+    // Appended piece by piece: `":" + std::to_string(...)` trips GCC 12's -Wrestrict at -O3.
+    out += ':';
+    out += std::to_string(line);
+    out += ':';
+    out += std::to_string(column);
+  }
   out += ": ";
   if (!key_path.empty()) out += key_path + ": ";
   out += reason;
@@ -45,71 +48,24 @@ ConfigError::ConfigError(std::string source, int line, int column, std::string k
 namespace {
 
 using core::Vec3;
-using Names = std::vector<std::string_view>;
+using internal::Describe;
+using internal::FormatDouble;
+using internal::Item;
+using internal::Join;
+using internal::Names;
 
 /// The upper bound on num_agents, so that a typo cannot allocate gigabytes.
 constexpr std::int64_t kMaxAgents = 100000;
 
-/// A YAML value together with its key path and the best position to report for it.
-struct Item {
-  YAML::Node node;
-  std::string path;
-  YAML::Mark mark;
-};
-
-std::string Join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
-std::string Index(const std::string& path, std::size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
-
-std::string List(const Names& names) {
-  std::string out;
-  for (std::string_view name : names) {
-    if (!out.empty()) out += ", ";
-    out += name;
-  }
-  return out;
-}
-
-/// True for a scalar written without quotes (yaml-cpp gives quoted scalars the tag "!").
-bool IsPlainScalar(const YAML::Node& node) { return node.IsScalar() && node.Tag() != "!"; }
-
-/// What a value is, for "expected X, found Y" messages.
-std::string Describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null:
-      return "null";
-    case YAML::NodeType::Scalar:
-      if (!IsPlainScalar(node)) return "the quoted string \"" + node.Scalar() + "\"";
-      return "'" + node.Scalar() + "'";
-    case YAML::NodeType::Sequence:
-      return "a sequence of " + std::to_string(node.size()) + " item(s)";
-    case YAML::NodeType::Map:
-      return "a map";
-    case YAML::NodeType::Undefined:
-      break;
-  }
-  return "nothing";
-}
-
-std::string FormatDouble(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 double Norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 /// Walks the YAML tree and fills a SwarmSpec; every failure throws ConfigError.
-class Parser {
+class Parser : private internal::Reader {
  public:
-  explicit Parser(std::string source) : source_(std::move(source)) {}
+  explicit Parser(std::string source) : Reader(std::move(source)) {}
 
   core::SwarmSpec Parse(const YAML::Node& root) {
-    const Item top{root, "", root.IsNull() ? YAML::Mark::null_mark() : root.Mark()};
+    const Item top = internal::RootItem(root);
     if (!root.IsMap()) {
       Fail(top, "the document must be a map of scenario keys, found " + Describe(root));
     }
@@ -142,79 +98,6 @@ class Parser {
   }
 
  private:
-  // ---- Errors ----------------------------------------------------------------------------------
-
-  [[noreturn]] void Fail(const YAML::Mark& mark, const std::string& path,
-                         const std::string& reason) const {
-    const bool known = !mark.is_null() && mark.line >= 0;
-    throw ConfigError(source_, known ? mark.line + 1 : 0, known ? mark.column + 1 : 0, path,
-                      reason);
-  }
-  [[noreturn]] void Fail(const Item& item, const std::string& reason) const {
-    Fail(item.mark, item.path, reason);
-  }
-
-  // ---- Structure -------------------------------------------------------------------------------
-
-  void ExpectMap(const Item& item) const {
-    if (!item.node.IsMap()) Fail(item, "expected a map, found " + Describe(item.node));
-  }
-
-  /// Requires a map whose keys are distinct plain names from `allowed`. `context` (e.g. "for
-  /// formation kind 'line'") is added to the reason of an unknown key.
-  void CheckKeys(const Item& map, const Names& allowed, const std::string& context = "") const {
-    ExpectMap(map);
-    std::set<std::string> seen;
-    for (const auto& entry : map.node) {
-      const YAML::Node key = entry.first;
-      if (!key.IsScalar()) {
-        Fail(key.Mark(), map.path, "a key must be a name, found " + Describe(key));
-      }
-      const std::string& name = key.Scalar();
-      const std::string path = Join(map.path, name);
-      bool known = false;
-      for (std::string_view a : allowed) known = known || a == name;
-      if (!known) {
-        Fail(key.Mark(), path,
-             "unknown key '" + name + "'" + (context.empty() ? "" : " " + context) +
-                 " (allowed: " + List(allowed) + ")");
-      }
-      if (!seen.insert(name).second) Fail(key.Mark(), path, "duplicate key '" + name + "'");
-    }
-  }
-
-  /// The value under `key` in a map already checked by CheckKeys, or nullopt if absent.
-  std::optional<Item> Find(const Item& map, const std::string& key) const {
-    for (const auto& entry : map.node) {
-      const YAML::Node name = entry.first;
-      const YAML::Node value = entry.second;
-      if (name.IsScalar() && name.Scalar() == key) {
-        // A null value (`key:` with nothing after it) has no useful mark of its own.
-        const YAML::Mark mark = value.IsNull() ? name.Mark() : value.Mark();
-        return Item{value, Join(map.path, key), mark};
-      }
-    }
-    return std::nullopt;
-  }
-
-  Item Require(const Item& map, const std::string& key) const {
-    if (auto item = Find(map, key)) return *item;
-    Fail(map.mark, Join(map.path, key), "required key '" + key + "' is missing");
-  }
-
-  /// The items of a sequence; `what` describes one item, for the error message.
-  std::vector<Item> Elements(const Item& seq, const std::string& what) const {
-    if (!seq.node.IsSequence()) {
-      Fail(seq, "expected a sequence of " + what + ", found " + Describe(seq.node));
-    }
-    std::vector<Item> out;
-    for (std::size_t i = 0; i < seq.node.size(); ++i) {
-      const YAML::Node child = seq.node[i];
-      out.push_back(Item{child, Index(seq.path, i), child.IsNull() ? seq.mark : child.Mark()});
-    }
-    return out;
-  }
-
   /// As Elements, with exactly one item per agent.
   std::vector<Item> PerAgent(const Item& seq, int num_agents, const std::string& what) const {
     std::vector<Item> out = Elements(seq, what);
@@ -226,94 +109,12 @@ class Parser {
     return out;
   }
 
-  // ---- Scalars ---------------------------------------------------------------------------------
-
-  const std::string& PlainScalar(const Item& item, const std::string& expected) const {
-    if (!IsPlainScalar(item.node)) {
-      Fail(item, "expected " + expected + ", found " + Describe(item.node));
-    }
-    return item.node.Scalar();
-  }
-
-  std::string String(const Item& item) const {
-    if (!item.node.IsScalar()) Fail(item, "expected a string, found " + Describe(item.node));
-    return item.node.Scalar();
-  }
-
-  bool Bool(const Item& item) const {
-    PlainScalar(item, "true or false");
-    bool value = false;
-    if (!YAML::convert<bool>::decode(item.node, value)) {
-      Fail(item, "expected true or false, found " + Describe(item.node));
-    }
-    return value;
-  }
-
-  double Number(const Item& item) const {
-    PlainScalar(item, "a number");
-    double value = 0.0;
-    if (!YAML::convert<double>::decode(item.node, value)) {
-      Fail(item, "expected a number, found " + Describe(item.node));
-    }
-    if (!std::isfinite(value)) Fail(item, "expected a finite number, found " + Describe(item.node));
-    return value;
-  }
-
-  double Positive(const Item& item) const {
-    const double value = Number(item);
-    if (!(value > 0.0)) Fail(item, "must be > 0, got " + FormatDouble(value));
-    return value;
-  }
-
-  double NonNegative(const Item& item) const {
-    const double value = Number(item);
-    if (value < 0.0) Fail(item, "must be >= 0, got " + FormatDouble(value));
-    return value;
-  }
-
-  double Probability(const Item& item) const {
-    const double value = Number(item);
-    if (value < 0.0 || value > 1.0) {
-      Fail(item, "a probability must be in [0, 1], got " + FormatDouble(value));
-    }
-    return value;
-  }
-
-  std::int64_t IntegerIn(const Item& item, std::int64_t lo, std::int64_t hi) const {
-    const std::string& text = PlainScalar(item, "an integer");
-    std::int64_t value = 0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (ec == std::errc::result_out_of_range) Fail(item, "integer '" + text + "' is out of range");
-    if (ec != std::errc() || end != text.data() + text.size()) {
-      Fail(item, "expected an integer, found " + Describe(item.node));
-    }
-    if (value < lo) Fail(item, "must be >= " + std::to_string(lo) + ", got " + text);
-    if (value > hi) Fail(item, "must be <= " + std::to_string(hi) + ", got " + text);
-    return value;
-  }
-
-  int Int(const Item& item, int lo, int hi = std::numeric_limits<int>::max()) const {
-    return static_cast<int>(IntegerIn(item, lo, hi));
-  }
-
-  std::uint64_t Unsigned(const Item& item) const {
-    const std::string& text = PlainScalar(item, "a non-negative integer");
-    std::uint64_t value = 0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (ec == std::errc::result_out_of_range) Fail(item, "integer '" + text + "' is out of range");
-    if (ec != std::errc() || end != text.data() + text.size()) {
-      Fail(item, "expected a non-negative integer, found " + Describe(item.node));
-    }
-    return value;
-  }
-
   /// An agent id 1..N in the file, returned 0-based.
   int AgentId(const Item& item, int num_agents) const {
     const std::int64_t id = [&] {
       const std::string& text = PlainScalar(item, "an agent id");
       std::int64_t value = 0;
-      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-      if (ec != std::errc() || end != text.data() + text.size()) {
+      if (internal::ParseWhole(text, value) != std::errc()) {
         Fail(item, "expected an agent id (an integer), found " + Describe(item.node));
       }
       return value;
@@ -323,21 +124,6 @@ class Parser {
                      std::to_string(num_agents) + ")");
     }
     return static_cast<int>(id - 1);
-  }
-
-  /// The kind of a section: one of `kinds`, or `fallback` if the key is absent and fallback is set.
-  std::string Kind(const Item& map, const Names& kinds, const char* fallback) const {
-    ExpectMap(map);
-    const std::optional<Item> item = Find(map, "kind");
-    if (!item) {
-      if (fallback != nullptr) return fallback;
-      Fail(map.mark, Join(map.path, "kind"), "required key 'kind' is missing");
-    }
-    const std::string& kind = PlainScalar(*item, "one of " + List(kinds));
-    for (std::string_view k : kinds) {
-      if (k == kind) return kind;
-    }
-    Fail(*item, "unknown kind '" + kind + "' (allowed: " + List(kinds) + ")");
   }
 
   Vec3 Vector3(const Item& item) const {
@@ -560,47 +346,16 @@ class Parser {
       if (auto item = Find(map, "velocities")) initial.velocities = Vectors(*item, num_agents);
     }
   }
-
-  std::string source_;
 };
 
 }  // namespace
 
 core::SwarmSpec ParseSwarmSpec(const std::string& yaml_text, const std::string& source_name) {
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(yaml_text);
-  } catch (const YAML::Exception& e) {
-    const bool known = !e.mark.is_null() && e.mark.line >= 0;
-    throw ConfigError(source_name, known ? e.mark.line + 1 : 0, known ? e.mark.column + 1 : 0, "",
-                      "YAML syntax error: " + e.msg);
-  }
-  if (documents.size() > 1) {
-    throw ConfigError(source_name, 0, 0, "",
-                      "expected one YAML document, found " + std::to_string(documents.size()));
-  }
-  return Parser(source_name).Parse(documents.empty() ? YAML::Node() : documents.front());
+  return Parser(source_name).Parse(internal::ParseDocument(yaml_text, source_name));
 }
 
 core::SwarmSpec LoadSwarmSpec(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
-    throw ConfigError(path, 0, 0, "", "cannot open scenario file: no such file");
-  }
-  if (std::filesystem::is_directory(path, ec)) {
-    throw ConfigError(path, 0, 0, "", "cannot read scenario file: it is a directory");
-  }
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ConfigError(path, 0, 0, "",
-                      std::string("cannot open scenario file: ") +
-                          (errno != 0 ? std::strerror(errno) : "unreadable"));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError(path, 0, 0, "", "cannot read scenario file");
-  return ParseSwarmSpec(text.str(), path);
+  return ParseSwarmSpec(internal::ReadFile(path, "scenario file"), path);
 }
 
 }  // namespace skein::config

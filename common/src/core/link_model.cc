@@ -20,8 +20,14 @@ void LinkModel::Step(std::int64_t step, std::vector<std::uint8_t>* alive) {
   const StepKey key = MakeStepKey(seed_, step);
   alive->resize(entity_.size());
   if (spec_.kind == LinkModelSpec::Kind::kBernoulli) {
-    for (std::size_t e = 0; e < entity_.size(); ++e) {
-      (*alive)[e] = ToUnit(Draw(key, DrawStream::kLinkSurvival, entity_[e])) < spec_.p;
+    // Locals: a uint8_t store may alias anything, so spec_.p and the vectors' data pointers would
+    // otherwise be reloaded for every link.
+    const double p = spec_.p;
+    const std::uint64_t* entity = entity_.data();
+    std::uint8_t* out = alive->data();
+    const std::size_t num_links = entity_.size();
+    for (std::size_t e = 0; e < num_links; ++e) {
+      out[e] = ToUnit(Draw(key, DrawStream::kLinkSurvival, entity[e])) < p;
     }
     return;
   }

@@ -67,28 +67,47 @@ const StepView& Simulator::Step() {
   const std::vector<Reference>& r_next = RefsAt(t + 1);
   const bool compensated = spec_.delay_compensated;
   const int n = topology_.num_agents();
+  // Every history has tau_m + 2 slots, so the slot of step t is the same for all agents.
+  const std::size_t slot_t = StateHistory::SlotIndex(t, tau_m_);
+  // Plain pointers for the hot loop: the stores into the samples below may otherwise make the
+  // compiler reload every vector's data pointer.
+  const std::uint8_t* alive = realization_.link_alive.data();
+  const int* internal_delay = realization_.internal_delay.data();
+  const int* channel_delay = realization_.channel_delay.data();
+  const StateHistory* history = history_.data();
+  const Reference* ref_now = r_now.data();
+  const Reference* ref_next = r_next.data();
+  const AgentState* xi = states_.data();
+  AgentState* xi_next = next_states_.data();
+  Vec3* inputs = inputs_.data();
+  ControlSample* scratch = scratch_.data();
+  const Gains gains = spec_.gains;
+  const double sigma_s = spec_.sigma_s;
   for (int i = 0; i < n; ++i) {
-    const int tau_ii = realization_.internal_delay[i];
+    const int tau_ii = internal_delay[i];
     ControlSample self;
     // The own history always holds [t - tau_m, t]; FillBefore covers t < 0.
-    history_[i].Lookup(t, tau_ii, &self.state);
-    self.ref = compensated ? RefsAt(t - tau_ii)[i] : r_now[i];
+    history[i].LookupFrom(slot_t, t, tau_ii, &self.state);
+    self.ref = compensated ? RefsAt(t - tau_ii)[i] : ref_now[i];
     std::size_t count = 0;
     const int* nb = topology_.neighbours_begin(i);
     const int* ne = topology_.neighbour_edges_begin(i);
-    for (int k = 0; k < topology_.degree(i); ++k) {
+    const int degree = topology_.degree(i);
+    for (int k = 0; k < degree; ++k) {
+      // Every base link is read, alive or not, and the sample is kept only if the link is alive
+      // and the lookup succeeds (else the link counts as down): a random alive[] costs a
+      // mispredicted branch per link, the extra reads do not. Samples stay in ascending j.
       const int e = ne[k];
-      if (!realization_.link_alive[e]) continue;
       const int j = nb[k];
-      const int tau_ji = realization_.channel_delay[Topology::ChannelId(e, j, i)];
-      ControlSample& s = scratch_[count];
-      if (history_[j].Lookup(t, tau_ji, &s.state) != SampleStatus::kOk) continue;  // link down
-      s.ref = compensated ? RefsAt(t - tau_ji)[j] : r_now[j];
-      ++count;
+      const int tau_ji = channel_delay[Topology::ChannelId(e, j, i)];
+      ControlSample& s = scratch[count];
+      const bool ok = history[j].LookupFrom(slot_t, t, tau_ji, &s.state) == SampleStatus::kOk;
+      s.ref = compensated ? RefsAt(t - tau_ji)[j] : ref_now[j];
+      count += static_cast<std::size_t>(ok & (alive[e] != 0));
     }
-    const Vec3 ff = reference_.Feedforward(r_now[i], r_next[i]);
-    inputs_[i] = CalcControlInput(spec_.gains, self, std::span(scratch_.data(), count), ff);
-    next_states_[i] = StepModel(states_[i], inputs_[i], spec_.sigma_s);
+    const Vec3 ff = reference_.Feedforward(ref_now[i], ref_next[i]);
+    inputs[i] = CalcControlInput(gains, self, std::span<const ControlSample>(scratch, count), ff);
+    xi_next[i] = StepModel(xi[i], inputs[i], sigma_s);
   }
   std::swap(states_, next_states_);  // states_ = xi(t+1); next_states_ keeps xi(t) for the view
   view_.step = t;

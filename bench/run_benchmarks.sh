@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Measures skein's reference simulator (core::Simulator::Step, Google Benchmark binary) and the
+# vectorised numpy peer (bench/peer_numpy.py) on the same scenarios in one run, and prints
+#   N, graph, skein agent-steps/s, numpy agent-steps/s, ratio
+# for N = 4, 256, 4096 on a ring and on a random 6-regular graph (tau_m = 2, p = 0.7).
+#
+# Usage: bench/run_benchmarks.sh [path/to/skein_bench]
+#   SKEIN_BENCH  the benchmark binary (default build/skein_bench; the first argument wins)
+#   OUT_DIR      where the JSON results go (default build/bench)
+#   REPS         repetitions of every measurement (default 3); the table shows medians
+#   PYTHON       interpreter for the peer (default /usr/bin/python3, Debian's python3-numpy; the
+#                python3 first on PATH may be a pyenv build without numpy)
+#   PIN_CPU      if set, both programs run under `taskset -c $PIN_CPU`
+#
+# Environment note: OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE may be set on this machine. For the
+# numpy peer they are unset together, in that one command only (env -u ... -u ...); nothing else
+# in this script or in the calling shell changes. The peer does no BLAS work, so they should not
+# matter, but this way its numpy runs with its own defaults. The C++ binary runs with the
+# environment unchanged.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/.." && pwd)"
+bench="${1:-${SKEIN_BENCH:-$root/build/skein_bench}}"
+out_dir="${OUT_DIR:-$root/build/bench}"
+reps="${REPS:-3}"
+python="${PYTHON:-/usr/bin/python3}"
+sizes=(4 256 4096)
+graphs=(ring regular6)
+pin=()
+if [[ -n "${PIN_CPU:-}" ]]; then pin=(taskset -c "$PIN_CPU"); fi
+
+if [[ ! -x "$bench" ]]; then
+  echo "run_benchmarks.sh: no benchmark binary at $bench (build the skein_bench target)" >&2
+  exit 1
+fi
+mkdir -p "$out_dir"
+
+echo "== skein: $bench"
+"${pin[@]}" "$bench" --benchmark_filter='^BM_SimulatorStep_' --benchmark_repetitions="$reps" \
+  --benchmark_format=console --benchmark_out="$out_dir/skein_bench.json" \
+  --benchmark_out_format=json
+
+echo "== numpy peer: $python $here/peer_numpy.py (x$reps each)"
+: >"$out_dir/peer_numpy.jsonl"
+for g in "${graphs[@]}"; do
+  for n in "${sizes[@]}"; do
+    for ((r = 0; r < reps; ++r)); do
+      env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE "${pin[@]}" "$python" "$here/peer_numpy.py" \
+        --n "$n" --graph "$g" >>"$out_dir/peer_numpy.jsonl"
+    done
+    tail -n 1 "$out_dir/peer_numpy.jsonl" | cut -c 1-160
+  done
+done
+
+echo "== results (medians of $reps; JSON in $out_dir)"
+"$python" - "$out_dir/skein_bench.json" "$out_dir/peer_numpy.jsonl" <<'EOF'
+import json
+import statistics
+import sys
+
+skein = {}
+for b in json.load(open(sys.argv[1]))["benchmarks"]:
+    if b.get("run_type") != "iteration" or "items_per_second" not in b:
+        continue
+    # BM_SimulatorStep_Ring/N:256 -> ("ring", 256)
+    name, arg = b["run_name"].split("/")
+    graph = {"BM_SimulatorStep_Ring": "ring", "BM_SimulatorStep_Regular6": "regular6"}[name]
+    skein.setdefault((graph, int(arg.split(":")[1])), []).append(b["items_per_second"])
+peer = {}
+for line in open(sys.argv[2]):
+    d = json.loads(line)
+    peer.setdefault((d["graph"], d["n"]), []).append(d["agent_steps_per_s"])
+
+print(f"{'N':>6}  {'graph':<9} {'skein agent-steps/s':>20} {'numpy agent-steps/s':>20} {'ratio':>8}")
+for key in sorted(skein, key=lambda k: (k[0] != "ring", k[1])):
+    s = statistics.median(skein[key])
+    p = statistics.median(peer[key]) if key in peer else float("nan")
+    print(f"{key[1]:>6}  {key[0]:<9} {s:>20.4g} {p:>20.4g} {s / p:>8.1f}")
+EOF

@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// What every skein process shell needs: a stop flag set by SIGINT/SIGTERM, clocks, absolute-
+/// deadline sleeping, timestamped log lines, and percentile statistics for loop jitter.
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace skein::cli {
+
+/// Installs SIGINT/SIGTERM handlers that only set a flag (no printing in the handler).
+void InstallStopHandlers();
+/// True once SIGINT or SIGTERM has been received.
+bool StopRequested();
+
+/// CLOCK_REALTIME [ns] (shared between processes on a host; used for source timestamps).
+std::int64_t NowRealtimeNs();
+/// CLOCK_MONOTONIC [ns] (used for periodic loops).
+std::int64_t NowMonotonicNs();
+/// Sleeps until CLOCK_MONOTONIC reaches `deadline_ns` (absolute; EINTR-safe). Returns early when
+/// a stop is requested.
+void SleepUntilMonotonic(std::int64_t deadline_ns);
+
+/// One log line on stderr: "<t> <process>: <message>", t in seconds since the process started.
+void Log(const std::string& process, const std::string& message);
+
+/// p50 / p99 / max of a set of values (e.g. wake-up lateness in ns).
+struct Percentiles {
+  std::size_t count = 0;
+  double p50 = 0.0;
+  double p99 = 0.0;
+  double max = 0.0;
+};
+Percentiles CalcPercentiles(std::vector<double> values);
+
+}  // namespace skein::cli

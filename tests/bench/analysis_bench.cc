@@ -1,0 +1,1 @@
+// Analysis benchmarks are added with the analysis library.

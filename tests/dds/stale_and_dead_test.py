@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""(1) Samples delayed beyond t_m are dropped and counted: in realtime, netem's delay law is widened
+at runtime (skein_netem --set) past t_m. (2) An agent killed mid-run: its neighbours see its links
+as down and the rest stay stable."""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+sys.path.insert(0, os.path.dirname(__file__))
+from swarm_test_lib import BUILD, SOURCE, check, export, launch, log_text, read_rows  # noqa: E402
+
+qos = os.path.join(SOURCE, "config", "qos.yaml")
+work = tempfile.mkdtemp(prefix="skein_stale_")
+
+# (1) Stale samples in realtime: after 3 s, delays become uniform on {0..6} steps (0.3 s) > t_m = 0.1 s.
+change = os.path.join(work, "widen.yaml")
+with open(change, "w", encoding="utf-8") as f:
+    f.write("tau_max: 6\n")
+def push_change():
+    time.sleep(5)
+    subprocess.run([os.path.join(BUILD, "skein_netem"), "--set", change, "--qos", qos, "--domain", "74"])
+pusher = threading.Thread(target=push_change)
+pusher.start()
+out = os.path.join(work, "realtime")
+launch(os.path.join(SOURCE, "tests", "data", "realtime_sigma005.yaml"), out, domain=74, mode="realtime")
+pusher.join()
+netem = log_text(out, "netem")
+check("applying change" in netem, "netem logged the runtime change")
+with open(os.path.join(out, "netem_stats.json"), encoding="utf-8") as f:
+    stats = json.load(f)
+check(stats["dropped_over_t_m"] > 0, f"netem dropped {stats['dropped_over_t_m']} samples delayed beyond t_m")
+stale = 0
+for i in range(1, 5):
+    with open(os.path.join(out, f"agent_{i}_stats.json"), encoding="utf-8") as f:
+        stale += json.load(f)["stale_drops"]
+check(stale > 0, f"agents dropped {stale} samples older than t_m and counted them")
+
+# (2) Kill agent 3 (kill -9) mid-run in lockstep.
+out = os.path.join(work, "kill")
+summary = launch(os.path.join(SOURCE, "config", "paper_switching_tau2.yaml"), out, domain=75, steps=1500,
+                 extra=["--kill-agent", "3", "--kill-after", "4"])
+netem = log_text(out, "netem")
+check("agent 3 silent" in netem, "netem noticed agent 3 died and took its links down")
+rows = read_rows(os.path.join(export(out), "states.csv"))
+last = max(int(r["step"]) for r in rows)
+check(last >= 1400, f"the survivors flew on to step {last}")
+tail = [r for r in rows if int(r["step"]) > last - 100 and r["agent"] in ("1", "2", "4")]
+err = max((float(r["ex"]) ** 2 + float(r["ey"]) ** 2 + float(r["ez"]) ** 2) ** 0.5 for r in tail)
+check(err < 0.05, f"agents 1, 2, 4 stay in formation without agent 3 (max error {err:.4f} m over the last 100 steps)")
+for i in (2, 4):
+    check("links up to {1}" in log_text(out, f"agent_{i}") or "links up to {}" in log_text(out, f"agent_{i}"),
+          f"agent {i} saw its link to agent 3 go down")
