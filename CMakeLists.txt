@@ -148,3 +148,32 @@ foreach(t lockstep_bitexact realtime bad_samples stale_and_dead config_errors)
   set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 600 RUN_SERIAL TRUE
     ENVIRONMENT "SKEIN_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endforeach()
+
+# --- Ground station ----------------------------------------------------------------------------
+# skein_ground: publishes the mission, records the swarm into SQLite (WAL), prints the summary;
+# `skein_ground export` writes skein-sim's CSVs from a recording. Headers are included from the
+# source root ("ground_station/recorder.h").
+find_package(SQLite3 REQUIRED)
+add_library(skein_ground_lib ground_station/recorder.cc ground_station/export.cc
+  ground_station/live_view.cc)
+target_include_directories(skein_ground_lib PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(skein_ground_lib PUBLIC skein_dds skein_cli SQLite::SQLite3
+  PRIVATE skein_warnings)
+add_executable(skein_ground ground_station/main.cc)
+target_link_libraries(skein_ground PRIVATE skein_ground_lib skein_warnings)
+
+add_executable(skein_ground_tests tests/ground/recorder_test.cc tests/ground/live_view_test.cc)
+target_link_libraries(skein_ground_tests PRIVATE skein_ground_lib GTest::gtest_main skein_warnings)
+target_compile_definitions(skein_ground_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+gtest_discover_tests(skein_ground_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME cli.ground_help COMMAND skein_ground --help)
+add_test(NAME cli.ground_export_help COMMAND skein_ground export --help)
+# --- End ground station ------------------------------------------------------------------------
+
+# --- DDS benchmarks ---------------------------------------------------------------------------
+# skein_hop_bench: one raw DDS hop vs agent -> netem -> agent (tests/bench/README.md). Not ctest.
+if(SKEIN_BUILD_BENCHMARKS)
+  add_executable(skein_hop_bench tests/bench/dds_hop_bench.cc)
+  target_link_libraries(skein_hop_bench PRIVATE skein_dds skein_cli skein_warnings)
+  target_compile_definitions(skein_hop_bench PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+endif()

@@ -23,7 +23,9 @@ peer does not reproduce skein's counter-based hash, so trajectories agree only i
 (with p = 1 and tau_m = 0 they agree with skein to rounding). Setup (graph, initial states) uses
 skein's SplitMix64 so that both programs run on the same graph from the same initial states.
 
-Run it with /usr/bin/python3 (Debian's python3-numpy); prints one JSON object.
+Run it with /usr/bin/python3 (Debian's python3-numpy); prints one JSON object. agent_steps_per_s
+is per CPU second of this process (like Google Benchmark's items_per_second); the numpy calls used
+here are single-threaded.
 """
 
 import argparse
@@ -176,11 +178,14 @@ def run(n, graph, steps, tau_m, p, sigma=0.2, k1=0.08, k2=0.13, seed=20240601, w
     for _ in range(warmup):
         x, v, p0, p1, p2 = step(t, x, v, p0, p1, p2)
         t += 1
-    start = time.perf_counter()
+    # CPU time of this process, as Google Benchmark's items_per_second uses by default, so that a
+    # busy machine penalises neither side; wall time is reported too.
+    start_cpu, start_wall = time.process_time(), time.perf_counter()
     for _ in range(steps):
         x, v, p0, p1, p2 = step(t, x, v, p0, p1, p2)
         t += 1
-    seconds = time.perf_counter() - start
+    seconds = time.process_time() - start_cpu
+    wall = time.perf_counter() - start_wall
     err = x - p0  # p0 is now P(t) for the state's step t
     return {
         "impl": "numpy",
@@ -191,8 +196,10 @@ def run(n, graph, steps, tau_m, p, sigma=0.2, k1=0.08, k2=0.13, seed=20240601, w
         "steps": steps,
         "tau_m": tau_m,
         "p": p,
-        "seconds": seconds,
+        "cpu_seconds": seconds,
+        "wall_seconds": wall,
         "agent_steps_per_s": n * steps / seconds,
+        "agent_steps_per_s_wall": n * steps / wall,
         "final_rms_error_m": float(np.sqrt(np.mean(np.sum(err * err, axis=1)))),
         "final_x": x[: min(n, 4)].tolist(),
     }
@@ -203,12 +210,12 @@ def main(argv=None):
     ap.add_argument("--n", type=int, default=4096)
     ap.add_argument("--graph", choices=["ring", "regular6"], default="ring")
     ap.add_argument("--steps", type=int, default=0,
-                    help="timed steps (default: about 2e6 agent-steps, at least 200)")
+                    help="timed steps (default: 1e6 agent-steps, 200 to 50000 steps)")
     ap.add_argument("--tau-m", type=int, default=2)
     ap.add_argument("--p", type=float, default=0.7)
     ap.add_argument("--seed", type=int, default=20240601)
     args = ap.parse_args(argv)
-    steps = args.steps or max(200, 2_000_000 // args.n)
+    steps = args.steps or max(200, min(50_000, 1_000_000 // args.n))
     json.dump(run(args.n, args.graph, steps, args.tau_m, args.p, seed=args.seed), sys.stdout)
     sys.stdout.write("\n")
 

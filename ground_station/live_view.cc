@@ -24,8 +24,8 @@ LiveView::StepData& LiveView::Slot(std::int64_t step) {
   return d;
 }
 
-void LiveView::AddState(int agent_id, std::int64_t step, const core::AgentState& xi,
-                        bool finished, double now_s) {
+void LiveView::AddState(int agent_id, std::int64_t step, const core::AgentState& xi, bool finished,
+                        double now_s) {
   if (agent_id < 1 || agent_id > num_agents_ || step < 0) return;
   const auto i = static_cast<std::size_t>(agent_id - 1);
   agents_[i].latest_step = std::max(agents_[i].latest_step, step);
@@ -118,6 +118,31 @@ bool LiveView::all_finished() const {
   return std::all_of(finished_.begin(), finished_.end(), [](bool f) { return f; });
 }
 
+bool LiveView::Lost(int i, double now_s) const {
+  return !finished_[i] && agents_[i].latest_step >= 0 &&
+         now_s - agents_[i].last_heard_s > step_timeout_s_;
+}
+
+bool LiveView::mission_over(double now_s) const {
+  bool any_finished = false;
+  for (int i = 0; i < num_agents_; ++i) {
+    if (finished_[i]) {
+      any_finished = true;
+    } else if (!Lost(i, now_s)) {
+      return false;
+    }
+  }
+  return any_finished;
+}
+
+std::vector<std::pair<int, std::int64_t>> LiveView::lost_agents(double now_s) const {
+  std::vector<std::pair<int, std::int64_t>> out;
+  for (int i = 0; i < num_agents_; ++i) {
+    if (Lost(i, now_s)) out.emplace_back(i + 1, agents_[i].latest_step);
+  }
+  return out;
+}
+
 std::vector<std::pair<int, std::int64_t>> LiveView::unfinished_agents() const {
   std::vector<std::pair<int, std::int64_t>> out;
   for (int i = 0; i < num_agents_; ++i) {
@@ -130,11 +155,12 @@ std::string LiveView::StatusLine() const {
   char rms[32] = "-";
   if (last_rms_m_) std::snprintf(rms, sizeof rms, "%.3g", *last_rms_m_);
   char links[32] = "-";
-  if (newest_links_) std::snprintf(links, sizeof links, "%d/%d", newest_links_->first, newest_links_->second);
+  if (newest_links_)
+    std::snprintf(links, sizeof links, "%d/%d", newest_links_->first, newest_links_->second);
   char buf[256];
   std::snprintf(buf, sizeof buf, "step %lld/%lld  rms %s m  links %s  drops %llu  rejected %llu",
-                static_cast<long long>(next_step_), static_cast<long long>(num_steps_), rms,
-                links, static_cast<unsigned long long>(drops_),
+                static_cast<long long>(next_step_), static_cast<long long>(num_steps_), rms, links,
+                static_cast<unsigned long long>(drops_),
                 static_cast<unsigned long long>(counters_.rejected()));
   return buf;
 }

@@ -50,8 +50,14 @@ class LiveView {
 
   /// True when every agent has sent the state of step num_steps or flagged finished.
   bool all_finished() const;
+  /// True when at least one agent finished and every other one is lost: it reported, then fell
+  /// silent for longer than `step_timeout_s` (e.g. killed mid-run). Agents that never reported
+  /// keep the mission open.
+  bool mission_over(double now_s) const;
   /// Agents (1-based) not finished yet, with the last step heard from each (-1: never).
   std::vector<std::pair<int, std::int64_t>> unfinished_agents() const;
+  /// The unfinished agents that are lost (see mission_over), with their last step.
+  std::vector<std::pair<int, std::int64_t>> lost_agents(double now_s) const;
 
   std::int64_t num_steps() const { return num_steps_; }
   std::int64_t steps_closed() const { return next_step_; }
@@ -77,6 +83,7 @@ class LiveView {
 
   StepData& Slot(std::int64_t step);
   bool Awaited(const Source& s, bool has_data, std::int64_t step, double now_s) const;
+  bool Lost(int i, double now_s) const;
   bool Ready(std::int64_t step, double now_s) const;
   void Close(std::int64_t step);
 

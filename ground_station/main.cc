@@ -3,13 +3,11 @@
 // run's summary (the same fields as skein-sim). `skein_ground export` turns a recording into
 // skein-sim's CSVs.
 
-#include <signal.h>
-
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -24,7 +22,9 @@
 #include "ground_station/live_view.h"
 #include "ground_station/recorder.h"
 #include "skein/cli/args.h"
+#include "skein/cli/common_options.h"
 #include "skein/cli/output.h"
+#include "skein/cli/process.h"
 #include "skein/cli/run_output.h"
 #include "skein/config/load.h"
 #include "skein/config/qos.h"
@@ -49,40 +49,18 @@ constexpr int kExitInterrupted = 130;
 constexpr const char* kDefaultQosPath = "config/qos.yaml";
 constexpr double kDefaultStartDelayS = 5.0;
 constexpr double kDefaultStepTimeoutS = 2.0;
-/// Realtime default timeout: start delay + mission duration + this margin [s].
+// Realtime default timeout: start delay + mission duration + this margin [s].
 constexpr double kRealtimeTimeoutMarginS = 30.0;
 constexpr auto kPollPeriod = std::chrono::milliseconds(100);
 constexpr double kStatusPeriodS = 1.0;
-/// A batch is committed at least this often, even when no step completes [s].
+// A batch is committed at least this often, even when no step completes [s].
 constexpr double kMaxBatchAgeS = 1.0;
-/// After every agent finished, how long to wait for the last steps' link status [s].
+// After every agent finished, how long to wait for the last steps' link status [s].
 constexpr double kDrainGraceS = 1.0;
-/// Rejected samples logged individually in the events table, per verdict.
+// Rejected samples logged individually in the events table, per verdict.
 constexpr std::uint64_t kMaxRejectionEvents = 100;
 
-std::atomic<bool> g_stop_requested{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-
-extern "C" void OnStopSignal(int) { g_stop_requested.store(true); }
-
-void InstallStopHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = OnStopSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
-
-std::int64_t RealtimeNowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
-double MonotonicNowS() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
+double MonotonicNowS() { return static_cast<double>(skein::cli::NowMonotonicNs()) * 1e-9; }
 
 std::string FormatUtc(std::time_t t, const char* format) {
   std::tm tm{};
@@ -100,7 +78,7 @@ std::string ReadFile(const std::string& path) {
   return os.str();
 }
 
-/// "skein_<scenario>_<UTC time>.db" in the working directory.
+// "skein_<scenario>_<UTC time>.db" in the working directory.
 std::string DefaultDbPath(const std::string& scenario, std::time_t now) {
   std::string name = scenario.empty() ? "run" : scenario;
   for (char& c : name) {
@@ -111,7 +89,7 @@ std::string DefaultDbPath(const std::string& scenario, std::time_t now) {
   return "skein_" + name + "_" + FormatUtc(now, "%Y%m%d-%H%M%S") + ".db";
 }
 
-/// The agent id of a writer process named "skein_agent_<id>", or 0 for any other process.
+// The agent id of a writer process named "skein_agent_<id>", or 0 for any other process.
 int WriterAgentId(const std::string& writer) {
   constexpr std::string_view kPrefix = "skein_agent_";
   if (writer.rfind(kPrefix, 0) != 0) return 0;
@@ -125,20 +103,20 @@ int WriterAgentId(const std::string& writer) {
   return id;
 }
 
-/// Accepts a state only from the agent's own process, with step in [0, num_steps].
+// Accepts a state only from the agent's own process, with step in [0, num_steps].
 core::SampleVerdict CheckState(const core::SampleLimits& limits, std::int64_t num_steps,
                                const dds::Received<msg::AgentState>& r) {
   const int writer_id = WriterAgentId(r.writer);
   const auto claimed = static_cast<int>(r.data.id());
   // The recorder keeps every step, so only the future and negative steps are out ("stale" means
   // step < 0 with tau_m = num_steps).
-  core::SampleVerdict v = core::CheckSample(limits, claimed, writer_id, r.data.step(), num_steps,
-                                            dds::FromMsg(r.data));
+  core::SampleVerdict v =
+      core::CheckSample(limits, claimed, writer_id, r.data.step(), num_steps, dds::FromMsg(r.data));
   if (v == core::SampleVerdict::kAccepted && writer_id == 0) v = core::SampleVerdict::kSpoofed;
   return v;
 }
 
-/// Accepts a link status only from netem, with links between known agents.
+// Accepts a link status only from netem, with links between known agents.
 core::SampleVerdict CheckLinks(int num_agents, std::int64_t num_steps,
                                const dds::Received<msg::LinkStatus>& r) {
   for (const msg::LinkState& l : r.data.links()) {
@@ -165,7 +143,8 @@ ground::StateSample ToSample(const dds::Received<msg::AgentState>& r, std::int64
   return s;
 }
 
-std::string JoinUnfinished(const std::vector<std::pair<int, std::int64_t>>& agents) {
+// "agent 2 (last step 14), agent 3 (never reported)".
+std::string JoinAgents(const std::vector<std::pair<int, std::int64_t>>& agents) {
   std::string out;
   for (const auto& [id, last] : agents) {
     if (!out.empty()) out += ", ";
@@ -175,22 +154,45 @@ std::string JoinUnfinished(const std::vector<std::pair<int, std::int64_t>>& agen
   return out;
 }
 
+// "3 (spoofed 2, non_finite 1)", or "0".
+std::string RejectionCounts(const core::SampleCounters& c) {
+  std::string out = std::to_string(c.rejected());
+  std::string detail;
+  for (int k = 1; k < core::kNumSampleVerdicts; ++k) {
+    const auto v = static_cast<core::SampleVerdict>(k);
+    if (c[v] == 0) continue;
+    if (!detail.empty()) detail += ", ";
+    detail += std::string(core::VerdictName(v)) + " " + std::to_string(c[v]);
+  }
+  return detail.empty() ? out : out + " (" + detail + ")";
+}
+
 std::vector<skein::cli::OptionSpec> RunOptions() {
-  return {
-      {"config", "swarm scenario YAML (see config/README.md)", true, ""},
-      {"qos", "DDS settings YAML; if the default is missing, built-in defaults are used", true,
-       kDefaultQosPath},
-      {"db", "SQLite recording to create (must not exist)", true,
-       "skein_<scenario>_<UTC time>.db"},
-      {"mode", "lockstep | realtime", true, "lockstep"},
-      {"start-delay", "realtime: the mission starts this many seconds after publishing", true,
-       "5"},
-      {"step-timeout", "seconds to wait for a step's missing states before closing it", true,
-       "2"},
-      {"timeout", "give up (exit 1) if not every agent finished after this many seconds", true,
-       "realtime: start delay + steps * sigma + 30; lockstep: none"},
-      {"json", "print the summary as JSON on stdout", false, ""},
-  };
+  std::vector<skein::cli::OptionSpec> o = skein::cli::CommonDdsOptions();  // config, qos, domain
+  for (auto& opt : o) {
+    if (opt.name == "qos") {
+      opt.help = "DDS settings YAML";
+      opt.default_value = "$SKEIN_QOS, else ./" + std::string(kDefaultQosPath) +
+                          " if present, else built-in defaults";
+    }
+  }
+  o.insert(
+      o.end(),
+      {
+          {"db", "SQLite recording to create (must not exist)", true,
+           "skein_<scenario>_<UTC time>.db"},
+          {"mode", "lockstep | realtime", true, "lockstep"},
+          {"start-delay", "realtime: the mission starts this many seconds after publishing", true,
+           "5"},
+          {"step-timeout",
+           "seconds to wait for a step's missing states; an agent silent this long after "
+           "reporting counts as lost",
+           true, "2"},
+          {"timeout", "give up (exit 1) if the agents have not finished after this many seconds",
+           true, "realtime: start delay + steps * sigma + 30; lockstep: 0 = none"},
+          {"json", "print the summary as JSON on stdout", false, ""},
+      });
+  return o;
 }
 
 std::vector<skein::cli::OptionSpec> ExportOptions() {
@@ -200,36 +202,44 @@ std::vector<skein::cli::OptionSpec> ExportOptions() {
   };
 }
 
-/// The DDS settings and where they came from (for the recording's meta).
+// The DDS settings and where they came from (for the recording's meta).
 struct Qos {
   skein::config::DdsSettings settings;
   std::string source;
 };
 
 Qos LoadQos(const skein::cli::Args& args) {
-  if (const auto path = args.Get("qos")) return {skein::config::LoadDdsSettings(*path), *path};
+  const char* env = std::getenv("SKEIN_QOS");
+  const bool from_env = env != nullptr && *env != '\0';
+  if (const auto path = args.Get("qos")) return {skein::cli::LoadDdsFromArgs(args), *path};
+  if (from_env) return {skein::cli::LoadDdsFromArgs(args), env};
+  Qos qos{{}, kDefaultQosPath};
   if (std::filesystem::exists(kDefaultQosPath)) {
-    return {skein::config::LoadDdsSettings(kDefaultQosPath), kDefaultQosPath};
+    qos.settings = skein::config::LoadDdsSettings(kDefaultQosPath);
+  } else {
+    qos.source = "built-in defaults";
+    std::cerr << "skein_ground: no " << kDefaultQosPath
+              << " in the working directory; using the built-in DDS settings\n";
   }
-  Qos defaults{{}, "built-in defaults"};
-  std::cerr << "skein_ground: no " << kDefaultQosPath
-            << " in the working directory; using the built-in DDS settings (domain "
-            << defaults.settings.domain_id << ")\n";
-  return defaults;
+  // --domain as in cli::LoadDdsFromArgs.
+  const long long domain = args.GetInt("domain", qos.settings.domain_id);
+  if (domain < 0 || domain > 232) throw skein::cli::UsageError("--domain must be in 0..232");
+  qos.settings.domain_id = static_cast<int>(domain);
+  return qos;
 }
 
-/// Everything the receive loop updates.
+// Everything the receive loop updates.
 class Session {
  public:
   Session(const core::SwarmSpec& spec, ground::Recorder* rec, ground::LiveView* live)
       : spec_(spec), rec_(rec), live_(live), seen_(static_cast<std::size_t>(spec.num_agents)) {
     limits_.num_agents = spec.num_agents;
-    limits_.tau_m = static_cast<int>(
-        std::min<std::int64_t>(spec.steps, std::numeric_limits<int>::max()));
+    limits_.tau_m =
+        static_cast<int>(std::min<std::int64_t>(spec.steps, std::numeric_limits<int>::max()));
   }
 
   void OnState(const dds::Received<msg::AgentState>& r, double now_s) {
-    const std::int64_t now_ns = RealtimeNowNs();
+    const std::int64_t now_ns = skein::cli::NowRealtimeNs();
     const core::SampleVerdict v = CheckState(limits_, spec_.steps, r);
     live_->AddVerdict(v);
     if (v != core::SampleVerdict::kAccepted) {
@@ -244,20 +254,20 @@ class Session {
     live_->AddState(s.agent_id, s.step, s.state, finished, now_s);
     if (!seen_[s.agent_id - 1]) {
       seen_[s.agent_id - 1] = true;
-      rec_->RecordEvent(now_ns, "agent_seen",
-                        "agent " + std::to_string(s.agent_id) + " first state at step " +
-                            std::to_string(s.step));
+      rec_->RecordEvent(
+          now_ns, "agent_seen",
+          "agent " + std::to_string(s.agent_id) + " first state at step " + std::to_string(s.step));
     }
   }
 
   void OnLinks(const dds::Received<msg::LinkStatus>& r, double now_s) {
-    const std::int64_t now_ns = RealtimeNowNs();
+    const std::int64_t now_ns = skein::cli::NowRealtimeNs();
     const core::SampleVerdict v = CheckLinks(spec_.num_agents, spec_.steps, r);
     live_->AddVerdict(v);
     if (v != core::SampleVerdict::kAccepted) {
-      LogRejection(v, now_ns,
-                   "link status of step " + std::to_string(r.data.step()) + " from '" +
-                       r.writer + "'");
+      LogRejection(
+          v, now_ns,
+          "link status of step " + std::to_string(r.data.step()) + " from '" + r.writer + "'");
       return;
     }
     int alive = 0;
@@ -316,132 +326,159 @@ void PrintSummary(const skein::cli::Args& args, const core::SwarmSpec& spec, boo
             << " s, tau_m = " << spec.tau_m() << ", " << (realtime ? "realtime" : "lockstep")
             << (spec.delay_compensated ? ", delay-compensated" : "") << '\n'
             << skein::cli::FormatSummary(summary) << "missing agent-steps: " << live.drops()
-            << ", rejected samples: " << live.counters().rejected();
-  for (int k = 1; k < core::kNumSampleVerdicts; ++k) {
-    const auto v = static_cast<core::SampleVerdict>(k);
-    if (live.counters()[v] > 0) std::cout << ' ' << core::VerdictName(v) << '=' << live.counters()[v];
+            << "; rejected samples: " << RejectionCounts(live.counters())
+            << "\nrecording: " << db_path << '\n';
+}
+
+// The run's command-line settings, checked.
+struct RunSettings {
+  bool realtime = false;
+  double start_delay_s = kDefaultStartDelayS;
+  double step_timeout_s = kDefaultStepTimeoutS;
+  double timeout_s = 0.0;  // 0: none
+};
+
+RunSettings ParseRunSettings(const skein::cli::Args& args, const core::SwarmSpec& spec) {
+  RunSettings r;
+  const std::string mode = args.GetOr("mode", "lockstep");
+  if (mode != "lockstep" && mode != "realtime") {
+    throw skein::cli::UsageError("--mode must be lockstep or realtime, not '" + mode + "'");
   }
-  std::cout << "\nrecording: " << db_path << '\n';
+  r.realtime = mode == "realtime";
+  r.start_delay_s = args.GetDouble("start-delay", kDefaultStartDelayS);
+  r.step_timeout_s = args.GetDouble("step-timeout", kDefaultStepTimeoutS);
+  const double mission_s = static_cast<double>(spec.steps) * spec.sigma_s;
+  r.timeout_s = args.GetDouble(
+      "timeout", r.realtime ? r.start_delay_s + mission_s + kRealtimeTimeoutMarginS : 0.0);
+  if (!(r.start_delay_s >= 0.0)) throw skein::cli::UsageError("--start-delay must be >= 0");
+  if (!(r.step_timeout_s > 0.0)) throw skein::cli::UsageError("--step-timeout must be > 0");
+  if (!(r.timeout_s >= 0.0)) throw skein::cli::UsageError("--timeout must be >= 0 (0: none)");
+  return r;
+}
+
+enum class End { kFinished, kTimeout, kInterrupted };
+
+// Records states and link statuses until the mission is over, the timeout passes or a stop is
+// requested; commits a batch whenever a step closes (and at least every kMaxBatchAgeS).
+End Receive(const RunSettings& run, Session* session, ground::LiveView* live, ground::Recorder* rec,
+            dds::Reader<msg::AgentStatePubSubType, msg::AgentState>* states,
+            dds::Reader<msg::LinkStatusPubSubType, msg::LinkStatus>* links) {
+  const double t0 = MonotonicNowS();
+  double last_status = t0, last_commit = t0;
+  std::optional<double> over_at;
+  while (!skein::cli::StopRequested()) {
+    states->Wait(kPollPeriod);
+    const double now = MonotonicNowS();
+    for (const auto& r : states->Take()) session->OnState(r, now);
+    for (const auto& r : links->Take()) session->OnLinks(r, now);
+    if (live->Poll(now) > 0 || now - last_commit >= kMaxBatchAgeS) {
+      rec->Commit();
+      last_commit = now;
+    }
+    if (now - last_status >= kStatusPeriodS) {
+      std::cerr << live->StatusLine() << '\n';
+      last_status = now;
+    }
+    if (live->mission_over(now)) {
+      // Wait a little for the last steps' link status, then close whatever is left.
+      if (!over_at) over_at = now;
+      if (live->steps_closed() == live->num_steps() || now - *over_at >= kDrainGraceS) {
+        return End::kFinished;
+      }
+    }
+    if (run.timeout_s > 0.0 && now - t0 >= run.timeout_s) return End::kTimeout;
+  }
+  return End::kInterrupted;
 }
 
 int RunGround(const skein::cli::Args& args) {
   const std::string config_path = args.Require("config");
   const core::SwarmSpec spec = skein::config::LoadSwarmSpec(config_path);
+  const RunSettings run = ParseRunSettings(args, spec);
   const Qos qos = LoadQos(args);
-  const skein::config::DdsSettings& settings = qos.settings;
-  const std::string mode = args.GetOr("mode", "lockstep");
-  if (mode != "lockstep" && mode != "realtime") {
-    throw skein::cli::UsageError("--mode must be lockstep or realtime, not '" + mode + "'");
-  }
-  const bool realtime = mode == "realtime";
-  const double start_delay_s = args.GetDouble("start-delay", kDefaultStartDelayS);
-  const double step_timeout_s = args.GetDouble("step-timeout", kDefaultStepTimeoutS);
-  const double default_timeout_s =
-      realtime ? start_delay_s + static_cast<double>(spec.steps) * spec.sigma_s +
-                     kRealtimeTimeoutMarginS
-               : 0.0;
-  const double timeout_s = args.GetDouble("timeout", default_timeout_s);
-  if (!(start_delay_s >= 0.0)) throw skein::cli::UsageError("--start-delay must be >= 0");
-  if (!(step_timeout_s > 0.0)) throw skein::cli::UsageError("--step-timeout must be > 0");
-  if (!(timeout_s >= 0.0)) throw skein::cli::UsageError("--timeout must be >= 0 (0: none)");
+  const char* mode = run.realtime ? "realtime" : "lockstep";
 
   const std::time_t started = std::time(nullptr);
   const std::string db_path = args.GetOr("db", DefaultDbPath(spec.name, started));
   ground::Recorder rec(db_path, ground::Recorder::OpenMode::kCreate);
-  WriteMeta(args, spec, qos, realtime, started, &rec);
-  rec.RecordEvent(RealtimeNowNs(), "start", "skein_ground " + mode);
+  WriteMeta(args, spec, qos, run.realtime, started, &rec);
+  rec.RecordEvent(skein::cli::NowRealtimeNs(), "start", std::string("skein_ground ") + mode);
   rec.Commit();
 
-  InstallStopHandlers();
-  dds::Participant participant(settings, dds::kGroundParticipantName);
-  const dds::QosTiming timing{spec.sigma_s, spec.delays.t_m_s, realtime};
+  skein::cli::InstallStopHandlers();
+  dds::Participant participant(qos.settings, dds::kGroundParticipantName);
+  const dds::QosTiming timing{spec.sigma_s, spec.delays.t_m_s, run.realtime};
+  // The recorder keeps late samples too: its readers are untimed (no LIFESPAN, which would drop
+  // a state older than t_m before it is recorded, and no DEADLINE); they match timed writers.
+  const dds::QosTiming record_timing{spec.sigma_s, spec.delays.t_m_s, false};
   dds::Writer<msg::MissionPubSubType, msg::Mission> mission_out(
       participant, dds::kMissionTopic,
-      dds::MakeWriterQos(settings, dds::TopicKind::kMission, timing));
+      dds::MakeWriterQos(qos.settings, dds::TopicKind::kMission, timing));
   dds::Reader<msg::AgentStatePubSubType, msg::AgentState> states_in(
-      participant, dds::kStateTopic, dds::MakeReaderQos(settings, dds::TopicKind::kState, timing));
+      participant, dds::kStateTopic,
+      dds::MakeReaderQos(qos.settings, dds::TopicKind::kState, record_timing));
   dds::Reader<msg::LinkStatusPubSubType, msg::LinkStatus> links_in(
       participant, dds::kLinkStatusTopic,
-      dds::MakeReaderQos(settings, dds::TopicKind::kLinkStatus, timing));
+      dds::MakeReaderQos(qos.settings, dds::TopicKind::kLinkStatus, record_timing));
 
   // The revision increases from run to run (seconds since the epoch), so agents that kept an
-  // older mission recognise this one as newer.
+  // older mission recognise this one as newer. The mission is durable: late agents get it too.
   const auto revision = static_cast<std::uint32_t>(started);
   const std::int64_t start_time_ns =
-      realtime ? RealtimeNowNs() + static_cast<std::int64_t>(start_delay_s * 1e9) : 0;
-  const msg::Mission mission = dds::MakeMission(spec, revision, start_time_ns);
-  if (!mission_out.Write(mission)) throw std::runtime_error("cannot publish the mission");
+      run.realtime
+          ? skein::cli::NowRealtimeNs() + static_cast<std::int64_t>(run.start_delay_s * 1e9)
+          : 0;
+  if (!mission_out.Write(dds::MakeMission(spec, revision, start_time_ns))) {
+    throw std::runtime_error("cannot publish the mission");
+  }
   rec.SetMeta(ground::meta_key::kMissionRevision, std::to_string(revision));
   rec.SetMeta(ground::meta_key::kMissionStartTimeNs, std::to_string(start_time_ns));
-  rec.RecordEvent(RealtimeNowNs(), "mission",
-                  "revision " + std::to_string(revision) + ", start_time_ns " +
-                      std::to_string(start_time_ns));
+  rec.RecordEvent(
+      skein::cli::NowRealtimeNs(), "mission",
+      "revision " + std::to_string(revision) + ", start_time_ns " + std::to_string(start_time_ns));
   rec.Commit();
   std::cerr << "skein_ground: published mission revision " << revision << " (" << mode << ", "
-            << spec.num_agents << " agents, " << spec.steps << " steps";
-  if (realtime) std::cerr << ", starts in " << start_delay_s << " s";
+            << spec.num_agents << " agents, " << spec.steps << " steps, DDS domain "
+            << qos.settings.domain_id;
+  if (run.realtime) std::cerr << ", starts in " << run.start_delay_s << " s";
   std::cerr << "); recording to " << db_path << '\n';
 
-  const double t0 = MonotonicNowS();
-  ground::LiveView live(spec, step_timeout_s, t0);
+  ground::LiveView live(spec, run.step_timeout_s, MonotonicNowS());
   Session session(spec, &rec, &live);
-  double last_status = t0, last_commit = t0;
-  std::optional<double> finished_at;
-  enum class End { kFinished, kTimeout, kInterrupted } end = End::kInterrupted;
-  while (!g_stop_requested.load()) {
-    states_in.Wait(kPollPeriod);
-    const double now = MonotonicNowS();
-    for (const auto& r : states_in.Take()) session.OnState(r, now);
-    for (const auto& r : links_in.Take()) session.OnLinks(r, now);
-    if (live.Poll(now) > 0 || now - last_commit >= kMaxBatchAgeS) {
-      rec.Commit();
-      last_commit = now;
-    }
-    if (now - last_status >= kStatusPeriodS) {
-      std::cerr << live.StatusLine() << '\n';
-      last_status = now;
-    }
-    if (live.all_finished()) {
-      if (!finished_at) finished_at = now;
-      if (live.steps_closed() == live.num_steps() || now - *finished_at >= kDrainGraceS) {
-        end = End::kFinished;
-        break;
-      }
-    }
-    if (timeout_s > 0.0 && now - t0 >= timeout_s) {
-      end = End::kTimeout;
-      break;
-    }
-  }
+  const End end = Receive(run, &session, &live, &rec, &states_in, &links_in);
 
-  const std::int64_t now_ns = RealtimeNowNs();
-  const std::string unfinished = JoinUnfinished(live.unfinished_agents());
-  switch (end) {
-    case End::kInterrupted:
-      rec.RecordEvent(now_ns, "interrupted", live.StatusLine());
-      rec.Commit();
-      std::cerr << live.StatusLine() << "\nskein_ground: interrupted; not finished: "
-                << unfinished << "\nrecording kept in " << db_path << '\n';
-      return kExitInterrupted;
-    case End::kTimeout:
-      rec.RecordEvent(now_ns, "timeout", unfinished);
-      rec.Commit();
-      std::cerr << live.StatusLine() << "\nskein_ground: timeout after " << timeout_s << " s: "
-                << live.unfinished_agents().size() << " of " << spec.num_agents
-                << " agents never finished the mission: " << unfinished
-                << "\nrecording kept in " << db_path << '\n';
-      return kExitFailure;
-    case End::kFinished:
-      break;
+  const std::int64_t now_ns = skein::cli::NowRealtimeNs();
+  const std::string unfinished = JoinAgents(live.unfinished_agents());
+  if (end == End::kInterrupted) {
+    rec.RecordEvent(now_ns, "interrupted", live.StatusLine());
+    rec.Commit();
+    std::cerr << live.StatusLine() << "\nskein_ground: interrupted; not finished: " << unfinished
+              << "\nrecording kept in " << db_path << '\n';
+    return kExitInterrupted;
   }
+  if (end == End::kTimeout) {
+    rec.RecordEvent(now_ns, "timeout", unfinished);
+    rec.Commit();
+    std::cerr << live.StatusLine() << "\nskein_ground: timeout after " << run.timeout_s
+              << " s: " << live.unfinished_agents().size() << " of " << spec.num_agents
+              << " agents never finished the mission: " << unfinished << "\nrecording kept in "
+              << db_path << '\n';
+    return kExitFailure;
+  }
+  const std::string lost = JoinAgents(live.lost_agents(MonotonicNowS()));
   const core::SimulationSummary summary = live.Finish();
+  if (!lost.empty()) rec.RecordEvent(now_ns, "lost", lost);
   rec.RecordEvent(now_ns, "finished", live.StatusLine());
   rec.Commit();
   std::cerr << live.StatusLine() << '\n';
-  if (states_in.deadline_misses() > 0) {
-    std::cerr << "skein_ground: " << states_in.deadline_misses() << " state deadline misses\n";
+  if (!lost.empty()) {
+    std::cerr << "skein_ground: lost before the end (silent for more than " << run.step_timeout_s
+              << " s): " << lost << '\n';
   }
-  PrintSummary(args, spec, realtime, live, summary, db_path);
+  if (live.counters().rejected() > 0) {
+    std::cerr << "skein_ground: rejected " << RejectionCounts(live.counters()) << '\n';
+  }
+  PrintSummary(args, spec, run.realtime, live, summary, db_path);
   return 0;
 }
 
@@ -459,16 +496,15 @@ int main(int argc, char** argv) {
   const char* program = is_export ? "skein_ground export" : "skein_ground";
   try {
     const skein::cli::Args args =
-        is_export
-            ? skein::cli::Args(argc - 1, argv + 1, program,
-                               "Writes a recording's states.csv and links.csv in skein-sim's "
-                               "format.",
-                               ExportOptions())
-            : skein::cli::Args(argc, argv, program,
-                               "Headless ground station: publishes the mission, records the "
-                               "swarm into SQLite, prints the summary.\n"
-                               "See also: skein_ground export --db PATH --out DIR",
-                               RunOptions());
+        is_export ? skein::cli::Args(argc - 1, argv + 1, program,
+                                     "Writes a recording's states.csv and links.csv in skein-sim's "
+                                     "format.",
+                                     ExportOptions())
+                  : skein::cli::Args(argc, argv, program,
+                                     "Headless ground station: publishes the mission, records the "
+                                     "swarm into SQLite, prints the summary.\n"
+                                     "See also: skein_ground export --db PATH --out DIR",
+                                     RunOptions());
     if (args.help_requested()) {
       std::cout << args.Usage();
       return 0;

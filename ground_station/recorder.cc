@@ -179,8 +179,7 @@ void Recorder::RecordState(const StateSample& in, double sigma_s) {
   StepDone(s, "insert input into states");
 }
 
-void Recorder::RecordLink(std::int64_t step, int i, int j, bool alive, int delay_ij,
-                          int delay_ji) {
+void Recorder::RecordLink(std::int64_t step, int i, int j, bool alive, int delay_ij, int delay_ji) {
   BeginBatchIfNeeded();
   sqlite3_stmt* s = put_link_.get();
   sqlite3_bind_int64(s, 1, step);
@@ -244,8 +243,8 @@ void Recorder::ForEachState(const std::function<void(const StoredState&)>& fn) c
 }
 
 void Recorder::ForEachLink(const std::function<void(const StoredLink&)>& fn) const {
-  internal::Statement q = Prepare(
-      "SELECT step, i, j, alive, delay_ij, delay_ji FROM links ORDER BY step, i, j");
+  internal::Statement q =
+      Prepare("SELECT step, i, j, alive, delay_ij, delay_ji FROM links ORDER BY step, i, j");
   sqlite3_stmt* s = q.get();
   int rc;
   while ((rc = sqlite3_step(s)) == SQLITE_ROW) {

@@ -56,7 +56,7 @@ constexpr const char* kMode = "mode";  ///< lockstep | realtime
 constexpr const char* kMissionRevision = "mission_revision";
 constexpr const char* kMissionStartTimeNs = "mission_start_time_ns";
 constexpr const char* kStartedAt = "started_at";  ///< ISO 8601 UTC
-constexpr const char* kQosPath = "qos_path";  ///< the QoS file, or "built-in defaults"
+constexpr const char* kQosPath = "qos_path";      ///< the QoS file, or "built-in defaults"
 }  // namespace meta_key
 
 /// One AgentState as received: xi(step), and u(step - 1) with tau_ii(step - 1).
@@ -64,8 +64,8 @@ struct StateSample {
   int agent_id = 0;  ///< 1-based
   std::int64_t step = 0;
   core::AgentState state;
-  core::Vec3 input{};           ///< u(step - 1) [m/s^2]; ignored at step 0
-  int internal_delay = -1;      ///< tau_ii(step - 1) [steps]; ignored at step 0
+  core::Vec3 input{};               ///< u(step - 1) [m/s^2]; ignored at step 0
+  int internal_delay = -1;          ///< tau_ii(step - 1) [steps]; ignored at step 0
   std::int64_t source_time_ns = 0;  ///< the agent's CLOCK_REALTIME when it produced the state
   std::int64_t received_ns = 0;     ///< reception time [ns]
 };

@@ -46,7 +46,14 @@ class Stopwatch {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-void Progress(const std::string& line) { std::cerr << "skein-analyze: " << line << std::endl; }
+const auto kStart = std::chrono::steady_clock::now();
+
+// Progress lines on stderr, with the elapsed time.
+void Progress(const std::string& line) {
+  const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - kStart).count();
+  std::cerr << "skein-analyze [" << std::fixed << std::setprecision(1) << t << " s]: " << line
+            << std::defaultfloat << std::endl;
+}
 
 // "internal [0 0 3 0], channel 1->2:3 2->1:0 ..." with 1-based agents.
 std::string Describe(const Topology& topology, const ConstantDelays& d) {

@@ -2,12 +2,14 @@
 // (items/s), for N = 4, 256, 4096 on a ring and on a random 6-regular graph, with the paper's
 // settings: sigma = 0.2 s, t_m = 0.4 s (tau_m = 2, internal and channel delays uniform on
 // {0, 1, 2}), Bernoulli links with p = 0.7, the consistent circle formation and K = [0.08, 0.13].
-// The timed loop is Step() only: no observer, no summary, no I/O.
+// The timed loop is Step() only: no observer, no summary, no I/O. items_per_second is per CPU
+// second (Google Benchmark's default), so a busy machine inflates wall time but not the rate.
 //
 // The 6-regular graph is the union of six random perfect matchings (each adds one to every degree)
-// drawn with SplitMix64 (a matching that repeats an edge is redrawn), so it is the same graph on every machine; the numpy
-// peer (bench/peer_numpy.py) builds it with the same algorithm. A 6-regular graph needs N >= 7;
-// for smaller N the builder returns the complete graph (K4 at N = 4, degree 3).
+// drawn with SplitMix64 (a matching that repeats an edge is redrawn), so it is the same graph on
+// every machine; the numpy peer (bench/peer_numpy.py) builds it with the same algorithm. A
+// 6-regular graph needs N >= 7; for smaller N the builder returns the complete graph (K4 at N = 4,
+// degree 3).
 
 #include <benchmark/benchmark.h>
 

@@ -40,7 +40,7 @@ TEST(StabilityTest, ModeRadiusMatchesEq10RootsInBothRegimes) {
   const std::vector<Case> cases = {
       {{0.08, 0.13}, 1.0, true},   {{0.08, 0.13}, 3.0, true},  {{0.08, 0.13}, 5.0, true},
       {{0.01, 0.5}, 5.0, false},   {{0.02, 0.9}, 2.0, false},  {{0.5, 0.2}, 4.0, true},
-      {{0.05, 1.9}, 5.0, false},   {{0.3, 3.0}, 4.0, false},   {{0.08, 0.3}, 3.0, false}};
+      {{0.05, 1.9}, 5.0, false},   {{0.3, 3.0}, 4.0, false},   {{0.08, 0.4}, 3.0, false}};
   for (const Case& c : cases) {
     const double l = c.lambda;
     // Eq. 10: z^2 - (2 - s l k2) z + (1 - s l k2 + s^2 l k1).

@@ -39,10 +39,15 @@ for i in range(1, 5):
         stale += json.load(f)["stale_drops"]
 check(stale > 0, f"agents dropped {stale} samples older than t_m and counted them")
 
-# (2) Kill agent 3 (kill -9) mid-run in lockstep.
+# (2) Kill agent 3 (kill -9) mid-run in lockstep. Delay-compensated, so that without the kill the
+# error would decay to zero: the survivors (now the path 4-1-2) must still converge.
+scenario = os.path.join(work, "kill.yaml")
+with open(os.path.join(SOURCE, "config", "paper_switching_tau2.yaml"), encoding="utf-8") as f:
+    text = f.read()
+with open(scenario, "w", encoding="utf-8") as f:
+    f.write(text.replace("delay_compensated: false", "delay_compensated: true"))
 out = os.path.join(work, "kill")
-summary = launch(os.path.join(SOURCE, "config", "paper_switching_tau2.yaml"), out, domain=75, steps=1500,
-                 extra=["--kill-agent", "3", "--kill-after", "4"])
+summary = launch(scenario, out, domain=75, steps=1500, extra=["--kill-agent", "3", "--kill-after", "4"])
 netem = log_text(out, "netem")
 check("agent 3 silent" in netem, "netem noticed agent 3 died and took its links down")
 rows = read_rows(os.path.join(export(out), "states.csv"))
@@ -50,7 +55,7 @@ last = max(int(r["step"]) for r in rows)
 check(last >= 1400, f"the survivors flew on to step {last}")
 tail = [r for r in rows if int(r["step"]) > last - 100 and r["agent"] in ("1", "2", "4")]
 err = max((float(r["ex"]) ** 2 + float(r["ey"]) ** 2 + float(r["ez"]) ** 2) ** 0.5 for r in tail)
-check(err < 0.05, f"agents 1, 2, 4 stay in formation without agent 3 (max error {err:.4f} m over the last 100 steps)")
+check(err < 1e-3, f"agents 1, 2, 4 converge without agent 3 (max error {err:.2e} m over the last 100 steps)")
 for i in (2, 4):
     check("links up to {1}" in log_text(out, f"agent_{i}") or "links up to {}" in log_text(out, f"agent_{i}"),
           f"agent {i} saw its link to agent 3 go down")

@@ -43,11 +43,11 @@ void ExpectSameSummary(const core::SimulationSummary& a, const core::SimulationS
   EXPECT_EQ(a.links_alive_fraction, b.links_alive_fraction);
 }
 
-/// Feeds `dut` a simulator run as the ground station would receive it: xi(t) of every agent and
-/// the link status of t, then (like the final AgentState) xi(steps) flagged finished.
-/// `reverse_agents` delivers agents in reverse order and each link status one step late.
-void FeedRun(const core::SwarmSpec& spec, LiveView* dut, bool reverse_agents,
-             int stop_agent_id = 0, std::int64_t stop_after_step = -1) {
+// Feeds `dut` a simulator run as the ground station would receive it: xi(t) of every agent and
+// the link status of t, then (like the final AgentState) xi(steps) flagged finished.
+// `reverse_agents` delivers agents in reverse order and each link status one step late.
+void FeedRun(const core::SwarmSpec& spec, LiveView* dut, bool reverse_agents, int stop_agent_id = 0,
+             std::int64_t stop_after_step = -1) {
   core::Simulator sim(spec);
   double now = 0.0;
   std::optional<std::pair<std::int64_t, int>> late_links;
@@ -119,10 +119,36 @@ TEST(LiveViewTest, SilentAgentStopsBeingAwaitedAndCountsAsDrops) {
   ASSERT_EQ(unfinished.size(), 1u);
   EXPECT_EQ(unfinished[0].first, 2);
   EXPECT_EQ(unfinished[0].second, 10);
+  // The others finished and agent 2 has been silent for longer than the timeout: it is lost and
+  // the mission is over.
+  const double end_s = static_cast<double>(spec.steps) * kStepPeriodS;
+  EXPECT_TRUE(dut.mission_over(end_s));
+  const auto lost = dut.lost_agents(end_s);
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_EQ(lost[0].first, 2);
   const core::SimulationSummary s = dut.Finish();
   EXPECT_EQ(dut.steps_closed(), spec.steps);
   EXPECT_EQ(dut.drops(), static_cast<std::uint64_t>(spec.steps - 11));
   EXPECT_EQ(s.steps, spec.steps);
+}
+
+TEST(LiveViewTest, MissionIsNotOverWhileAnAgentIsActiveOrNeverReported) {
+  const core::SwarmSpec spec = LoadSpec("paper_fixed.yaml", 10);
+  LiveView dut(spec, kTimeoutS, 0.0);
+  const auto xi = core::MakeInitialStates(spec);
+  for (int i = 0; i < 3; ++i) dut.AddState(i + 1, spec.steps, xi[i], true, 1.0);
+  // Agent 4 never reported: it keeps the mission open however long it stays silent.
+  EXPECT_FALSE(dut.mission_over(100.0));
+  // Once it reports, it keeps the mission open while it is active...
+  dut.AddState(4, 3, xi[3], false, 100.0);
+  EXPECT_FALSE(dut.mission_over(100.0 + 0.5 * kTimeoutS));
+  // ...and the mission is over once it is lost.
+  EXPECT_TRUE(dut.mission_over(100.0 + 1.5 * kTimeoutS));
+  // Nobody finished: not over, even if everybody is lost.
+  LiveView none(spec, kTimeoutS, 0.0);
+  for (int i = 0; i < 4; ++i) none.AddState(i + 1, 2, xi[i], false, 1.0);
+  EXPECT_FALSE(none.mission_over(50.0));
+  EXPECT_EQ(none.lost_agents(50.0).size(), 4u);
 }
 
 TEST(LiveViewTest, NothingClosesBeforeAnyDataEvenAfterTheTimeout) {

@@ -32,7 +32,7 @@ std::string ReadFile(const fs::path& path) {
   return os.str();
 }
 
-/// The shipped scenario with its step count replaced, as text (what skein_ground stores in meta).
+// The shipped scenario with its step count replaced, as text (what skein_ground stores in meta).
 std::string ScenarioText(const std::string& file, std::int64_t steps) {
   const std::string text = ReadFile(fs::path(SKEIN_CONFIG_DIR) / file);
   return std::regex_replace(text, std::regex(R"(\nsteps:\s*\d+)"),
@@ -81,7 +81,8 @@ TEST_F(RecorderTest, StoresStateAndNextInputInOneRowAcrossReopen) {
     Recorder rec(db_, Recorder::OpenMode::kCreate);
     rec.SetMeta(meta_key::kScenarioName, "unit");
     for (std::int64_t step = 0; step <= 2; ++step) {
-      for (int id = 1; id <= 2; ++id) rec.RecordState(MakeSample(id, step, 10.0 * static_cast<double>(step) + id), 0.2);
+      for (int id = 1; id <= 2; ++id)
+        rec.RecordState(MakeSample(id, step, 10.0 * static_cast<double>(step) + id), 0.2);
       rec.Commit();
     }
     rec.RecordLink(0, 1, 2, true, 1, 2);
@@ -93,7 +94,8 @@ TEST_F(RecorderTest, StoresStateAndNextInputInOneRowAcrossReopen) {
   const std::vector<StoredState> rows = ReadStates();
   ASSERT_EQ(rows.size(), 6u);
   for (const StoredState& r : rows) {
-    const StateSample own = MakeSample(r.agent_id, r.step, 10.0 * static_cast<double>(r.step) + r.agent_id);
+    const StateSample own =
+        MakeSample(r.agent_id, r.step, 10.0 * static_cast<double>(r.step) + r.agent_id);
     ASSERT_TRUE(r.state.has_value());
     EXPECT_EQ(r.state->pos, own.state.pos);
     EXPECT_EQ(r.state->vel, own.state.vel);
@@ -104,8 +106,8 @@ TEST_F(RecorderTest, StoresStateAndNextInputInOneRowAcrossReopen) {
       EXPECT_FALSE(r.input.has_value()) << "the last step's input never arrived";
       EXPECT_FALSE(r.internal_delay.has_value());
     } else {
-      const StateSample next = MakeSample(r.agent_id, r.step + 1,
-                                          10.0 * static_cast<double>(r.step + 1) + r.agent_id);
+      const StateSample next =
+          MakeSample(r.agent_id, r.step + 1, 10.0 * static_cast<double>(r.step + 1) + r.agent_id);
       ASSERT_TRUE(r.input.has_value());
       EXPECT_EQ(*r.input, next.input);
       EXPECT_EQ(r.internal_delay, next.internal_delay);
@@ -151,8 +153,7 @@ TEST_F(RecorderTest, RefusesToOverwriteAndToOpenMissing) {
         }
       },
       RecorderError);
-  EXPECT_THROW(Recorder((dir_ / "missing.db").string(), Recorder::OpenMode::kOpen),
-               RecorderError);
+  EXPECT_THROW(Recorder((dir_ / "missing.db").string(), Recorder::OpenMode::kOpen), RecorderError);
 }
 
 TEST_F(RecorderTest, KillLosesOnlyTheUncommittedBatch) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <set>
@@ -21,8 +22,9 @@ constexpr double kTwoPi = 6.283185307179586476925286766559;
 // the coefficients (which grow like binomials) lose too much accuracy and eigenvalues are used.
 constexpr int kFastDegreeLimit = 40;
 // A certificate "rho < r" is accepted only if the polynomial is Schur stable at radius
-// r * (1 - kCertifyMargin); the margin absorbs rounding in the coefficients.
-constexpr double kCertifyMargin = 1e-6;
+// r * (1 - kCertifyMargin); the margin absorbs rounding in the coefficients (measured root-radius
+// errors reach 1e-6 relative for clustered roots at degree 20-44, so 1e-4 leaves a wide margin).
+constexpr double kCertifyMargin = 1e-4;
 
 double Power(double base, int exponent) {
   double r = 1.0;
@@ -473,23 +475,62 @@ double CalcConstantDelaySpectralRadius(const Topology& topology, const Gains& ga
   return Evaluator(topology, gains, sigma_s).Rho(delays);
 }
 
-std::vector<std::vector<int>> CalcGraphAutomorphisms(const Topology& topology, int max_agents) {
+std::vector<std::vector<int>> CalcGraphAutomorphisms(const Topology& topology,
+                                                     int max_group_order) {
   const int n = topology.num_agents();
-  std::vector<int> perm(n);
-  std::iota(perm.begin(), perm.end(), 0);
-  if (n > max_agents) return {perm};
+  std::vector<int> identity(n);
+  std::iota(identity.begin(), identity.end(), 0);
   std::vector<char> adj(static_cast<std::size_t>(n) * n, 0);
   for (const Edge& e : topology.edges()) adj[e.i * n + e.j] = adj[e.j * n + e.i] = 1;
-  std::vector<std::vector<int>> out;
-  do {
-    bool ok = true;
-    for (int i = 0; i < n && ok; ++i) ok = topology.degree(perm[i]) == topology.degree(i);
-    for (const Edge& e : topology.edges()) {
-      if (!ok) break;
-      ok = adj[perm[e.i] * n + perm[e.j]] != 0;
+  // Vertices in breadth-first order (component by component), so that each vertex after the first
+  // of its component has an earlier neighbour whose image restricts its candidates.
+  std::vector<int> order, anchor(n, -1);
+  std::vector<char> seen(n, 0);
+  for (int root = 0; root < n; ++root) {
+    if (seen[root]) continue;
+    seen[root] = 1;
+    order.push_back(root);
+    for (std::size_t head = order.size() - 1; head < order.size(); ++head) {
+      const int v = order[head];
+      for (const int* w = topology.neighbours_begin(v); w != topology.neighbours_end(v); ++w) {
+        if (!seen[*w]) seen[*w] = 1, anchor[*w] = v, order.push_back(*w);
+      }
     }
-    if (ok) out.push_back(perm);
-  } while (std::next_permutation(perm.begin(), perm.end()));
+  }
+  std::vector<std::vector<int>> out;
+  std::vector<int> image(n, -1);
+  std::vector<char> used(n, 0);
+  bool overflow = false;
+  // Depth-first extension of a partial map that preserves adjacency among the mapped vertices.
+  std::function<void(int)> extend = [&](int k) {
+    if (overflow) return;
+    if (k == n) {
+      out.push_back(image);
+      overflow = static_cast<int>(out.size()) > max_group_order;
+      return;
+    }
+    const int v = order[k];
+    auto try_candidate = [&](int c) {
+      if (used[c] || topology.degree(c) != topology.degree(v)) return;
+      for (int q = 0; q < k; ++q) {
+        const int w = order[q];
+        if (adj[v * n + w] != adj[c * n + image[w]]) return;
+      }
+      image[v] = c, used[c] = 1;
+      extend(k + 1);
+      image[v] = -1, used[c] = 0;
+    };
+    if (anchor[v] >= 0) {
+      const int a = image[anchor[v]];
+      for (const int* c = topology.neighbours_begin(a); c != topology.neighbours_end(a); ++c) {
+        try_candidate(*c);
+      }
+    } else {
+      for (int c = 0; c < n; ++c) try_candidate(c);
+    }
+  };
+  extend(0);
+  if (overflow) return {identity};
   return out;
 }
 
@@ -510,7 +551,7 @@ DelayMarginResult CalcConstantDelayMargin(const Topology& topology, const Gains&
                                           const DelayMarginOptions& options) {
   const Evaluator eval(topology, gains, sigma_s);
   const SlotSpace space(topology, delay_class,
-                        CalcGraphAutomorphisms(topology, options.max_automorphism_agents));
+                        CalcGraphAutomorphisms(topology, options.max_group_order));
   const int k = space.size();
   DelayMarginResult result;
   result.delay_class = delay_class;

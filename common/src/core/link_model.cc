@@ -7,6 +7,9 @@ namespace skein::core {
 LinkModel::LinkModel(const LinkModelSpec& spec, const Topology& topology, std::uint64_t seed)
     : spec_(spec), seed_(seed), bad_(topology.num_edges(), 0) {
   for (const Edge& e : topology.edges()) entity_.push_back(LinkEntity(e.i, e.j));
+  for (const std::uint64_t ent : entity_) {
+    survival_hash_.push_back(EntityHash(DrawStream::kLinkSurvival, ent));
+  }
 }
 
 double LinkModel::StationarySurvival(const LinkModelSpec& spec) {
@@ -23,11 +26,11 @@ void LinkModel::Step(std::int64_t step, std::vector<std::uint8_t>* alive) {
     // Locals: a uint8_t store may alias anything, so spec_.p and the vectors' data pointers would
     // otherwise be reloaded for every link.
     const double p = spec_.p;
-    const std::uint64_t* entity = entity_.data();
+    const std::uint64_t* hash = survival_hash_.data();
     std::uint8_t* out = alive->data();
     const std::size_t num_links = entity_.size();
     for (std::size_t e = 0; e < num_links; ++e) {
-      out[e] = ToUnit(Draw(key, DrawStream::kLinkSurvival, entity[e])) < p;
+      out[e] = ToUnit(DrawHashed(key, hash[e])) < p;
     }
     return;
   }

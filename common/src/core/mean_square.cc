@@ -233,51 +233,54 @@ MeanSquareOperator::MeanSquareOperator(const Topology& topology, const Gains& ga
       }
     }
   }
-  // Atoms with their delay variable (agent i, or N + channel) and link part (agent i for the
-  // degree term -(1 + d_i), or N + edge for w_e).
-  struct Meta {
-    int delay_var;
-    double prob;
-    int link_part;
-  };
-  std::vector<Meta> meta;
-  atoms_of_row_.resize(nn);
+  // Delay variables: tau_ii of each agent (link part: the degree term) and tau_ji of each channel
+  // into i (link part: the edge).
+  vars_of_row_.resize(nn);
   const int num_edges = topology.num_edges();
   std::vector<std::vector<int>> edges_of(nn);
   for (int e = 0; e < num_edges; ++e) {
     edges_of[topology.edges()[e].i].push_back(e);
     edges_of[topology.edges()[e].j].push_back(e);
   }
-  auto add_atom = [&](int i, int j, int l, double prob, int delay_var, int link_part, double mean) {
-    atoms_of_row_[i].push_back(static_cast<int>(atoms_.size()));
-    atoms_.push_back({i, j, l, l * nn + j, mean});
-    meta.push_back({delay_var, prob, link_part});
+  auto add_var = [&](int i, int j, int link_part, double mean_x, const DelaySpec& law) {
+    Variable u;
+    u.row = i;
+    u.source = j;
+    u.link_part = link_part;
+    u.mean_x = mean_x;
+    std::vector<double> dense(n_, 0.0);
+    for (int l = 0; l <= tau_m; ++l) {
+      const double p = delays.Probability(law, l);
+      u.prob.push_back(p);
+      if (p <= 0.0) continue;
+      ++num_atoms_;
+      const GEntry& g = g_[l * nn + j];
+      for (int k = 0; k < 2; ++k) dense[g.index[k]] += p * g.coef[k];
+    }
+    for (int k = 0; k < n_; ++k) {
+      if (dense[k] != 0.0) u.g_bar.push_back({k, dense[k]});
+    }
+    vars_of_row_[i].push_back(static_cast<int>(vars_.size()));
+    vars_.push_back(std::move(u));
   };
   for (int i = 0; i < nn; ++i) {
     double mean_degree = 0.0;
     for (const int e : edges_of[i]) mean_degree += link_survival[e];
-    for (int l = 0; l <= tau_m; ++l) {
-      const double prob = delays.Probability(delays.internal_law(i), l);
-      if (prob > 0.0) add_atom(i, i, l, prob, i, i, -(1.0 + mean_degree) * prob);
-    }
+    add_var(i, i, i, -(1.0 + mean_degree), delays.internal_law(i));
     const int* nb = topology.neighbours_begin(i);
     const int* ne = topology.neighbour_edges_begin(i);
     for (int k = 0; k < topology.degree(i); ++k) {
-      const int channel = Topology::ChannelId(ne[k], nb[k], i);
-      for (int l = 0; l <= tau_m; ++l) {
-        const double prob = delays.Probability(delays.channel_law(channel), l);
-        if (prob > 0.0) {
-          add_atom(i, nb[k], l, prob, nn + channel, nn + ne[k], link_survival[ne[k]] * prob);
-        }
-      }
+      add_var(i, nb[k], nn + ne[k], link_survival[ne[k]],
+              delays.channel_law(Topology::ChannelId(ne[k], nb[k], i)));
     }
   }
-  // E[X X'] for the link parts: X = -(1 + d_i) or X = w_e.
+  // E[X X'] for the link parts: X = -(1 + d_i) or X = w_e, with E[w_e w_f] = p_e if e == f else
+  // p_e p_f and d_i = sum of the w_e at i.
   auto ew = [&](int e, int f) {
     return e == f ? link_survival[e] : link_survival[e] * link_survival[f];
   };
   const int parts = nn + num_edges;
-  Eigen::MatrixXd exx(parts, parts);
+  exx_.resize(parts, parts);
   for (int a = 0; a < parts; ++a) {
     for (int b = 0; b < parts; ++b) {
       double v;
@@ -298,87 +301,85 @@ MeanSquareOperator::MeanSquareOperator(const Topology& topology, const Gains& ga
       } else {
         v = ew(a - nn, b - nn);
       }
-      exx(a, b) = v;
-    }
-  }
-  const int na = static_cast<int>(atoms_.size());
-  second_moment_.resize(na, na);
-  for (int a = 0; a < na; ++a) {
-    for (int b = 0; b < na; ++b) {
-      double eii;
-      if (meta[a].delay_var == meta[b].delay_var) {
-        eii = atoms_[a].lag == atoms_[b].lag ? meta[a].prob : 0.0;
-      } else {
-        eii = meta[a].prob * meta[b].prob;
-      }
-      second_moment_(a, b) = exx(meta[a].link_part, meta[b].link_part) * eii;
-    }
-  }
-  // E[r_i] = sum_a E[c_a] g_a.
-  mean_row_.resize(nn);
-  for (int i = 0; i < nn; ++i) {
-    std::vector<double> dense(n_, 0.0);
-    for (const int a : atoms_of_row_[i]) {
-      const GEntry& g = g_[atoms_[a].g];
-      for (int k = 0; k < 2; ++k) dense[g.index[k]] += atoms_[a].mean * g.coef[k];
-    }
-    for (int k = 0; k < n_; ++k) {
-      if (dense[k] != 0.0) mean_row_[i].push_back({k, dense[k]});
+      exx_(a, b) = v;
     }
   }
 }
 
 Eigen::MatrixXd MeanSquareOperator::Apply(const Eigen::MatrixXd& q) const {
   const int nn = num_agents_;
+  const int nv = static_cast<int>(vars_.size());
   // A = Q C^T (column r of A = Q (row r of C)^T), then T = C A (column by column).
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n_, n_);
+  a_.resize(n_, n_);
   for (int r = 0; r < n_; ++r) {
-    for (const auto& [col, val] : c_rows_[r]) a.col(r) += val * q.col(col);
+    auto col = a_.col(r);
+    col.setZero();
+    for (const auto& [c, val] : c_rows_[r]) col += val * q.col(c);
   }
   Eigen::MatrixXd t(n_, n_);
   for (int r = 0; r < n_; ++r) {
-    const double* ac = a.col(r).data();
+    const double* ac = a_.col(r).data();
     double* tc = t.col(r).data();
     for (int rr = 0; rr < n_; ++rr) {
       double s = 0.0;
-      for (const auto& [col, val] : c_rows_[rr]) s += val * ac[col];
+      for (const auto& [c, val] : c_rows_[rr]) s += val * ac[c];
       tc[rr] = s;
     }
   }
-  // Cross terms: Y_i = C Q E[r_i], added to row and column u(i).
+  // QG = Q G_bar and M = G_bar^T Q G_bar over the delay variables.
+  qg_.resize(n_, nv);
+  for (int u = 0; u < nv; ++u) {
+    auto col = qg_.col(u);
+    col.setZero();
+    for (const auto& [idx, val] : vars_[u].g_bar) col += val * q.col(idx);
+  }
+  gqg_.resize(nv, nv);
+  for (int v = 0; v < nv; ++v) {
+    const double* qc = qg_.col(v).data();
+    for (int u = 0; u < nv; ++u) {
+      double s = 0.0;
+      for (const auto& [idx, val] : vars_[u].g_bar) s += val * qc[idx];
+      gqg_(u, v) = s;
+    }
+  }
+  // Cross terms: Y_i = C Q E[r_i], E[r_i] = sum_{u in i} E[X_u] g_bar_u, added to row and column
+  // u(i).
   Eigen::VectorXd z(n_), y(n_);
   for (int i = 0; i < nn; ++i) {
     z.setZero();
-    for (const auto& [idx, val] : mean_row_[i]) z += val * q.col(idx);
+    for (const int u : vars_of_row_[i]) z += vars_[u].mean_x * qg_.col(u);
     for (int rr = 0; rr < n_; ++rr) {
       double s = 0.0;
-      for (const auto& [col, val] : c_rows_[rr]) s += val * z[col];
+      for (const auto& [c, val] : c_rows_[rr]) s += val * z[c];
       y[rr] = s;
     }
     t.row(u_row_[i]) += y.transpose();
     t.col(u_row_[i]) += y;
   }
-  // Quadratic terms: S_ik = sum_{a in i, b in k} E[c_a c_b] g_a^T Q g_b at (u(i), u(k)).
-  const int num_g = static_cast<int>(g_.size());
-  Eigen::MatrixXd h(num_g, num_g);
-  for (int gb = 0; gb < num_g; ++gb) {
-    const GEntry& b = g_[gb];
-    for (int ga = 0; ga < num_g; ++ga) {
-      const GEntry& e = g_[ga];
-      double s = 0.0;
-      for (int p = 0; p < 2; ++p) {
-        for (int r = 0; r < 2; ++r) s += e.coef[p] * b.coef[r] * q(e.index[p], b.index[r]);
-      }
-      h(ga, gb) = s;
-    }
-  }
+  // Quadratic terms at (u(i), u(k)).
   for (int i = 0; i < nn; ++i) {
     for (int k = 0; k < nn; ++k) {
       double s = 0.0;
-      for (const int a_id : atoms_of_row_[i]) {
-        const int ga = atoms_[a_id].g;
-        for (const int b_id : atoms_of_row_[k]) {
-          s += second_moment_(a_id, b_id) * h(ga, atoms_[b_id].g);
+      for (const int u : vars_of_row_[i]) {
+        for (const int v : vars_of_row_[k]) {
+          s += exx_(vars_[u].link_part, vars_[v].link_part) * gqg_(u, v);
+        }
+      }
+      if (i == k) {
+        // The same delay variable: its atoms are exclusive (one lag at a time).
+        for (const int u : vars_of_row_[i]) {
+          const Variable& var = vars_[u];
+          double d = 0.0;
+          for (int l = 0; l <= tau_m_; ++l) {
+            if (var.prob[l] <= 0.0) continue;
+            const GEntry& g = g_[l * nn + var.source];
+            double quad = 0.0;
+            for (int p = 0; p < 2; ++p) {
+              for (int r = 0; r < 2; ++r) quad += g.coef[p] * g.coef[r] * q(g.index[p], g.index[r]);
+            }
+            d += var.prob[l] * quad;
+          }
+          s += exx_(var.link_part, var.link_part) * (d - gqg_(u, u));
         }
       }
       t(u_row_[i], u_row_[k]) += s;
@@ -392,8 +393,8 @@ Eigen::MatrixXd MeanSquareOperator::Mean() const {
   for (int r = 0; r < n_; ++r) {
     for (const auto& [col, val] : c_rows_[r]) m(r, col) += val;
   }
-  for (int i = 0; i < num_agents_; ++i) {
-    for (const auto& [idx, val] : mean_row_[i]) m(u_row_[i], idx) += val;
+  for (const Variable& u : vars_) {
+    for (const auto& [idx, val] : u.g_bar) m(u_row_[u.row], idx) += u.mean_x * val;
   }
   return m;
 }

@@ -38,13 +38,17 @@ Simulator::Simulator(const SwarmSpec& spec)
       tau_m_(spec.tau_m()),
       states_(MakeInitialStates(spec)),
       next_states_(states_.size()),
-      history_(spec.num_agents, StateHistory(spec.tau_m())),
+      ring_((static_cast<std::size_t>(spec.tau_m()) + 2) * spec.num_agents),
+      ring_step_(static_cast<std::size_t>(spec.tau_m()) + 2),
       ref_ring_(static_cast<std::size_t>(spec.tau_m()) + 3),
       inputs_(spec.num_agents),
       scratch_(static_cast<std::size_t>(topology_.max_degree())) {
-  for (int i = 0; i < spec.num_agents; ++i) {
-    history_[i].Put(0, states_[i]);
-    history_[i].FillBefore(0, states_[i]);
+  const std::size_t slots = ring_step_.size();
+  for (std::size_t k = 0; k < slots; ++k) {
+    const std::int64_t s = -static_cast<std::int64_t>(k);  // steps 0, -1, ..., -(tau_m + 1)
+    const std::size_t slot = StateHistory::SlotIndex(s, tau_m_);
+    ring_step_[slot] = s;
+    std::copy(states_.begin(), states_.end(), ring_.begin() + slot * spec.num_agents);
   }
   for (std::int64_t s = -tau_m_; s <= 1; ++s) reference_.FillAll(s, &RefSlot(s));
   view_.topology = &topology_;
@@ -74,7 +78,6 @@ const StepView& Simulator::Step() {
   const std::uint8_t* alive = realization_.link_alive.data();
   const int* internal_delay = realization_.internal_delay.data();
   const int* channel_delay = realization_.channel_delay.data();
-  const StateHistory* history = history_.data();
   const Reference* ref_now = r_now.data();
   const Reference* ref_next = r_next.data();
   const AgentState* xi = states_.data();
@@ -83,25 +86,33 @@ const StepView& Simulator::Step() {
   ControlSample* scratch = scratch_.data();
   const Gains gains = spec_.gains;
   const double sigma_s = spec_.sigma_s;
+  const std::size_t slots = ring_step_.size();
+  const std::size_t nn = static_cast<std::size_t>(n);
+  const AgentState* ring = ring_.data();
+  const std::int64_t* ring_step = ring_step_.data();
+  const auto sample = [&](int delay, int j, AgentState* out) {
+    if (delay < 0 || delay > tau_m_) return false;
+    const std::size_t back = slot_t + slots - static_cast<std::size_t>(delay);
+    const std::size_t slot = back >= slots ? back - slots : back;
+    if (ring_step[slot] != t - delay) return false;
+    *out = ring[slot * nn + static_cast<std::size_t>(j)];
+    return true;
+  };
   for (int i = 0; i < n; ++i) {
     const int tau_ii = internal_delay[i];
     ControlSample self;
-    // The own history always holds [t - tau_m, t]; FillBefore covers t < 0.
-    history[i].LookupFrom(slot_t, t, tau_ii, &self.state);
+    sample(tau_ii, i, &self.state);
     self.ref = compensated ? RefsAt(t - tau_ii)[i] : ref_now[i];
     std::size_t count = 0;
     const int* nb = topology_.neighbours_begin(i);
     const int* ne = topology_.neighbour_edges_begin(i);
     const int degree = topology_.degree(i);
     for (int k = 0; k < degree; ++k) {
-      // Every base link is read, alive or not, and the sample is kept only if the link is alive
-      // and the lookup succeeds (else the link counts as down): a random alive[] costs a
-      // mispredicted branch per link, the extra reads do not. Samples stay in ascending j.
       const int e = ne[k];
       const int j = nb[k];
       const int tau_ji = channel_delay[Topology::ChannelId(e, j, i)];
       ControlSample& s = scratch[count];
-      const bool ok = history[j].LookupFrom(slot_t, t, tau_ji, &s.state) == SampleStatus::kOk;
+      const bool ok = sample(tau_ji, j, &s.state);
       s.ref = compensated ? RefsAt(t - tau_ji)[j] : ref_now[j];
       count += static_cast<std::size_t>(ok & (alive[e] != 0));
     }
@@ -114,7 +125,11 @@ const StepView& Simulator::Step() {
   view_.states = next_states_;
   view_.refs = r_now;
   view_.inputs = inputs_;
-  for (int i = 0; i < n; ++i) history_[i].Put(t + 1, states_[i]);
+  {
+    const std::size_t slot = StateHistory::SlotIndex(t + 1, tau_m_);
+    ring_step_[slot] = t + 1;
+    std::copy(states_.begin(), states_.end(), ring_.begin() + slot * nn);
+  }
   step_ = t + 1;
   // r(t + 2) replaces r(t - tau_m - 1); r(t) stays valid for the returned view.
   reference_.FillAll(t + 2, &RefSlot(t + 2));

@@ -27,6 +27,7 @@ struct ControlSample {
 /// Per-axis formation error term s = k1 (x - r_x) + k2 (v - r_v) of one sample.
 inline Vec3 CalcErrorTerm(const Gains& k, const ControlSample& s) {
   Vec3 out;
+#pragma GCC unroll 3
   for (int a = 0; a < 3; ++a) {
     out[a] = k.k1 * (s.state.pos[a] - s.ref.pos[a]) + k.k2 * (s.state.vel[a] - s.ref.vel[a]);
   }
@@ -48,9 +49,11 @@ inline Vec3 CalcControlInput(const Gains& k, const ControlSample& self,
                              std::span<const ControlSample> neighbours, const Vec3& feedforward) {
   const Vec3 s_i = CalcErrorTerm(k, self);
   Vec3 u;
+#pragma GCC unroll 3
   for (int a = 0; a < 3; ++a) u[a] = feedforward[a] - s_i[a];
   for (const ControlSample& n : neighbours) {
     const Vec3 s_j = CalcErrorTerm(k, n);
+#pragma GCC unroll 3
     for (int a = 0; a < 3; ++a) u[a] += s_j[a] - s_i[a];
   }
   return u;
@@ -59,6 +62,7 @@ inline Vec3 CalcControlInput(const Gains& k, const ControlSample& self,
 /// The double-integrator model of paper Eq. 1: x(t+1) = x + sigma v, v(t+1) = v + sigma u.
 inline AgentState StepModel(const AgentState& xi, const Vec3& u, double sigma_s) {
   AgentState next;
+#pragma GCC unroll 3
   for (int a = 0; a < 3; ++a) {
     next.pos[a] = xi.pos[a] + sigma_s * xi.vel[a];
     next.vel[a] = xi.vel[a] + sigma_s * u[a];

@@ -54,10 +54,14 @@ bool IsSchurStable(const Eigen::VectorXd& coeffs, double radius = 1.0);
 double CalcConstantDelaySpectralRadius(const Topology& topology, const Gains& gains,
                                        double sigma_s, const ConstantDelays& delays);
 
-/// The automorphisms of the base graph as agent permutations perm[i] = image of i, found by brute
-/// force when N <= max_agents (identity only otherwise). An assignment and its image under an
-/// automorphism give similar Phi matrices (a permutation similarity), hence the same spectrum.
-std::vector<std::vector<int>> CalcGraphAutomorphisms(const Topology& topology, int max_agents = 8);
+/// The automorphisms of the base graph as agent permutations perm[i] = image of i, by an exhaustive
+/// backtracking search (vertices in breadth-first order, each extension checked for degree and
+/// adjacency to every mapped vertex), so the result is the full group, as brute force over all
+/// N! permutations would give. If the group has more than max_group_order elements, only the
+/// identity is returned (the reductions would then cost more than they save). An assignment and
+/// its image under an automorphism give permutation-similar Phi matrices: the same spectrum.
+std::vector<std::vector<int>> CalcGraphAutomorphisms(const Topology& topology,
+                                                     int max_group_order = 5040);
 
 /// Which delays vary in a margin scan (the others are 0).
 enum class DelayClass { kInternal, kChannel, kBoth };
@@ -73,7 +77,7 @@ struct DelayMarginOptions {
   int min_samples = 4;            ///< ... at least this many, whatever their cost
   double sample_work_budget = 2e9;  ///< estimated flops per tau spent on random samples
   std::uint64_t seed = 1;         ///< for the sampled search
-  int max_automorphism_agents = 8;
+  int max_group_order = 5040;  ///< see CalcGraphAutomorphisms
   std::function<void(const std::string&)> progress;  ///< optional progress lines
 };
 
@@ -118,7 +122,7 @@ struct DelayMarginResult {
 /// structured families (uniform, one agent / channel delayed, all inputs of one agent delayed, ...)
 /// are checked first with exact eigenvalues, then every canonical assignment (lexicographically
 /// least in its automorphism orbit) with max delay tau by a Schur–Cohn certificate at radius
-/// 1 - 1e-6 on the characteristic polynomial (exact eigenvalues when it cannot certify), or, over
+/// 1 - 1e-4 on the characteristic polynomial (exact eigenvalues when it cannot certify), or, over
 /// budget, a seeded random search with a coordinate-ascent refinement of the worst assignment.
 DelayMarginResult CalcConstantDelayMargin(const Topology& topology, const Gains& gains,
                                           double sigma_s, DelayClass delay_class,

@@ -23,10 +23,12 @@ class DelayModel {
   int tau_m() const { return tau_m_; }
 
   /// tau_ii(t) for agent i.
-  int InternalDelay(StepKey key, int i) const { return Sample(internal_[i], key, DrawStream::kInternalDelay, i); }
+  int InternalDelay(StepKey key, int i) const { return Sample(internal_[i], key, internal_hash_[i]); }
   /// tau_ji(t) for the directed channel `channel` (Topology::ChannelId) from -> to.
   int ChannelDelay(StepKey key, int channel, int from, int to) const {
-    return Sample(channel_[channel], key, DrawStream::kChannelDelay, ChannelEntity(from, to));
+    (void)from;
+    (void)to;
+    return Sample(channel_[channel], key, channel_hash_[channel]);
   }
 
   /// The law of tau_ii and of channel `channel`, for the analyses.
@@ -37,14 +39,16 @@ class DelayModel {
   double Probability(const DelaySpec& law, int l) const;
 
  private:
-  int Sample(const DelaySpec& law, StepKey key, DrawStream stream, std::uint64_t entity) const {
+  int Sample(const DelaySpec& law, StepKey key, std::uint64_t entity_hash) const {
     if (law.kind == DelaySpec::Kind::kFixed) return law.steps;
-    return ToIndex(Draw(key, stream, entity), tau_m_ + 1);
+    return ToIndex(DrawHashed(key, entity_hash), tau_m_ + 1);
   }
 
   int tau_m_;
   std::vector<DelaySpec> internal_;  // per agent
   std::vector<DelaySpec> channel_;   // per directed channel id
+  std::vector<std::uint64_t> internal_hash_;  // EntityHash(kInternalDelay, i)
+  std::vector<std::uint64_t> channel_hash_;   // EntityHash(kChannelDelay, ChannelEntity(from, to))
 };
 
 }  // namespace skein::core

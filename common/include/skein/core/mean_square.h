@@ -67,9 +67,13 @@ class MeanSquareOperator {
 
   Representation representation() const { return representation_; }
   int state_dim() const { return n_; }
-  int num_atoms() const { return static_cast<int>(atoms_.size()); }
+  int num_atoms() const { return num_atoms_; }
 
-  /// T(Q) for a symmetric state_dim() x state_dim() matrix Q, in O(n^2 + atoms^2).
+  /// T(Q) for a symmetric state_dim() x state_dim() matrix Q. The sums over atom pairs are
+  /// grouped by delay variable u (all atoms of u share X_u and one delay): with
+  /// g_bar_u = sum_l P_u(l) g_(l,j), M = G_bar^T Q G_bar and D_u = sum_l P_u(l) g^T Q g,
+  ///   S_ik = sum_{u in i, v in k} E[X_u X_v] M_uv + [i == k] sum_{u in i} E[X_u^2] (D_u - M_uu),
+  /// in O(n^2 + n |vars| tau_m) instead of O(atoms^2).
   Eigen::MatrixXd Apply(const Eigen::MatrixXd& q) const;
 
   /// E[Phi(t)] (or E[Psi(t)] for kReduced).
@@ -79,12 +83,15 @@ class MeanSquareOperator {
   std::vector<int> StatePermutation(const std::vector<int>& agent_perm) const;
 
  private:
-  struct Atom {
-    int row;      // agent i
-    int source;   // agent j
-    int lag;      // l
-    int g;        // index of g_(l,j): l * N + j
-    double mean;  // E[c_a]
+  // A delay variable u (tau_ii of row agent i, or tau_ji of channel j -> i) with its link part X_u
+  // (-(1 + d_i) or w_ij): the atoms of u are c_(i,j,l) = X_u [tau_u = l].
+  struct Variable {
+    int row;        // agent i
+    int source;     // agent j
+    int link_part;  // i (degree term) or N + edge
+    double mean_x;  // E[X_u]
+    std::vector<double> prob;                   // P(tau_u = l), l = 0..tau_m
+    std::vector<std::pair<int, double>> g_bar;  // sum_l P(l) g_(l,j), sparse
   };
   struct GEntry {
     int index[2];
@@ -95,13 +102,15 @@ class MeanSquareOperator {
   int num_agents_;
   int tau_m_;
   int n_;
+  int num_atoms_ = 0;
   std::vector<std::vector<std::pair<int, double>>> c_rows_;  // deterministic part C, sparse rows
   std::vector<int> u_row_;                                   // row of u_i per agent
-  std::vector<GEntry> g_;                                    // g vectors by g index
-  std::vector<Atom> atoms_;
-  std::vector<std::vector<int>> atoms_of_row_;  // atom ids per row agent
-  Eigen::MatrixXd second_moment_;               // E[c_a c_b]
-  std::vector<std::vector<std::pair<int, double>>> mean_row_;  // E[r_i] = sum_a E[c_a] g_a
+  std::vector<GEntry> g_;                                    // g_(l,j) at index l * N + j
+  std::vector<Variable> vars_;
+  std::vector<std::vector<int>> vars_of_row_;
+  Eigen::MatrixXd exx_;  // E[X X'] by link part
+  // Scratch space for Apply (an operator is not shared between threads).
+  mutable Eigen::MatrixXd a_, qg_, gqg_;
 };
 
 /// The largest-modulus eigenvalue of a linear map by Arnoldi from `start`: the Krylov space grows

@@ -46,6 +46,15 @@ constexpr std::uint64_t Draw(StepKey key, DrawStream stream, std::uint64_t entit
   return SplitMix64(key.value ^ SplitMix64((static_cast<std::uint64_t>(stream) << 56) ^ entity));
 }
 
+/// The step-independent half of Draw(): precompute it once per entity.
+constexpr std::uint64_t EntityHash(DrawStream stream, std::uint64_t entity) {
+  return SplitMix64((static_cast<std::uint64_t>(stream) << 56) ^ entity);
+}
+/// Draw(key, stream, entity) == DrawHashed(key, EntityHash(stream, entity)).
+constexpr std::uint64_t DrawHashed(StepKey key, std::uint64_t entity_hash) {
+  return SplitMix64(key.value ^ entity_hash);
+}
+
 /// Uniform on [0, 1) with 53 random bits.
 constexpr double ToUnit(std::uint64_t draw) {
   return static_cast<double>(draw >> 11) * 0x1.0p-53;

@@ -67,7 +67,10 @@ class Simulator {
   int tau_m_;
   std::int64_t step_ = 0;
   std::vector<AgentState> states_, next_states_;
-  std::vector<StateHistory> history_;
+  // xi(s) for s in [t - tau_m - 1, t + 1], slot-major: ring_[SlotIndex(s) * N + i]; every agent
+  // is stored at every step, so one step per slot says what the slot holds.
+  std::vector<AgentState> ring_;
+  std::vector<std::int64_t> ring_step_;
   std::vector<std::vector<Reference>> ref_ring_;  // r(s) for s in [t - tau_m - 1, t + 1]
   std::vector<Vec3> inputs_;
   std::vector<ControlSample> scratch_;

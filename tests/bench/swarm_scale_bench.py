@@ -1,0 +1,613 @@
+#!/usr/bin/python3
+"""swarm_scale_bench: how a realtime swarm scales on this machine.
+
+For each configuration (default: N = 16 and 64 agents on a ring, at 10 Hz and 50 Hz) it writes a
+scenario (sigma = 0.1 s or 0.02 s, t_m = 2 sigma, Bernoulli p = 0.9, uniform internal and channel
+delays, ~20 s of flight), checks that the gains are Jury-stable for the ring, starts netem + N
+agents + a ground station in realtime mode, samples every process's /proc/<pid>/stat
+(utime + stime) and /proc/<pid>/status (VmRSS, VmHWM) every 0.5 s, and afterwards reads every
+agent's --stats-json (loop jitter, late ticks, stale drops) and netem's (samples relayed).
+
+Launchers: `launch` runs ground_station/launch.py (needs skein_ground in the build dir); `own`
+starts netem and the agents itself and uses `skein_hop_bench --role mission` as the ground station,
+which publishes the mission only once every agent and netem has matched its mission reader (so the
+first tick is never late because of discovery). `auto` (default) picks `launch` when skein_ground
+exists.
+
+Targets reported against: 64 agents at 10 Hz with < 0.1 % deadline misses (late ticks: an agent woke
+more than one period after its tick was due); loop jitter p99 < 1 ms at 50 Hz with 16 agents.
+
+Python 3 standard library only. Every child is stopped on exit, Ctrl-C and SIGTERM included.
+"""
+import argparse
+import json
+import math
+import os
+import re
+import shutil
+import signal
+import sqlite3
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.abspath(os.path.join(HERE, "..", ".."))
+LAUNCH = os.path.join(SOURCE, "ground_station", "launch.py")
+CLK_TCK = os.sysconf("SC_CLK_TCK")
+SAMPLE_PERIOD_S = 0.5
+DEFAULT_CONFIGS = "16x10,16x50,64x10,64x50"
+MISS_TARGET_PCT = 0.1        # 64 agents at 10 Hz
+JITTER_P99_TARGET_US = 1000  # 16 agents at 50 Hz
+START_DELAY_S = 2.0          # own launcher: mission start after every reader matched
+TAIL_S = 8.0                 # after the flight: agents linger, netem drains, stats are written
+ANALYZE_TIMEOUT_S = 60.0
+NETEM_DRAIN_S = 4.0          # after the agents: netem's own end, then SIGTERM (it writes stats)
+STOP_GRACE_S = 5.0           # SIGTERM -> SIGKILL
+
+
+class Interrupted(Exception):
+    pass
+
+
+def on_signal(signum, frame):
+    raise Interrupted(signal.Signals(signum).name)
+
+
+def log(msg):
+    print(f"swarm_scale_bench: {msg}", file=sys.stderr, flush=True)
+
+
+# ---- scenario ------------------------------------------------------------------------------------
+
+def write_scenario(path, n, rate_hz, flight_s, k1, k2, seed):
+    sigma = 1.0 / rate_hz
+    edges = ", ".join(f"[{i}, {i % n + 1}]" for i in range(1, n + 1))
+    steps = int(round(flight_s * rate_hz))
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(f"""# written by tests/bench/swarm_scale_bench.py
+name: scale_ring{n}_{rate_hz:g}hz
+num_agents: {n}
+sigma: {sigma!r}
+gains: {{k1: {k1!r}, k2: {k2!r}}}
+edges: [{edges}]
+link_model: {{kind: bernoulli, p: 0.9}}
+delays:
+  t_m: {2 * sigma!r}
+  internal: {{default: {{kind: uniform}}}}
+  channel: {{default: {{kind: uniform}}}}
+formation: {{kind: circle_consistent, radius: 2.0, period_steps: {max(2, int(round(10 * rate_hz)))}}}
+initial: {{kind: random, position_range: 2.0, velocity_range: 0.0}}
+seed: {seed}
+steps: {steps}
+""")
+    return steps
+
+
+def check_gains(build, scenario):
+    """Jury stability of the ring with skein-analyze (delay-free part only), else a skein-sim run
+    that must converge. Returns (ok, how)."""
+    analyze = os.path.join(build, "skein-analyze")
+    if os.path.exists(analyze):
+        try:
+            p = subprocess.run([analyze, "--config", scenario, "--json", "--skip-monte-carlo",
+                                "--tau-cap", "0", "--mean-square-cap", "0"],
+                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+                               timeout=ANALYZE_TIMEOUT_S)
+            d = json.loads(p.stdout)
+            return bool(d["jury_stable"]), (f"skein-analyze: jury_stable {d['jury_stable']}, "
+                                            f"mode radius {d['mode_spectral_radius_max']:.4f}")
+        except (subprocess.TimeoutExpired, ValueError, KeyError) as e:
+            log(f"skein-analyze failed ({e!r}); falling back to skein-sim")
+    sim = os.path.join(build, "skein-sim")
+    if not os.path.exists(sim):
+        return True, "not checked (no skein-analyze or skein-sim)"
+    p = subprocess.run([sim, "--config", scenario, "--json", "--quiet"], stdout=subprocess.PIPE,
+                       stderr=subprocess.DEVNULL, text=True, timeout=ANALYZE_TIMEOUT_S)
+    d = json.loads(p.stdout)
+    ok = not d["diverged"] and d["final_rms_error_m"] < d["max_error_m"]
+    return ok, f"skein-sim: diverged {d['diverged']}, final RMS error {d['final_rms_error_m']:.3f} m"
+
+
+# ---- /proc sampling ------------------------------------------------------------------------------
+
+def read_proc(pid):
+    """(utime + stime ticks, VmRSS kB, VmHWM kB), or None if the process is gone."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as f:
+            stat = f.read()
+        with open(f"/proc/{pid}/status", encoding="ascii") as f:
+            status = f.read()
+    except OSError:
+        return None
+    fields = stat[stat.rindex(")") + 2:].split()  # after "pid (comm) "
+    if fields[0] == "Z":
+        return None
+    ticks = int(fields[11]) + int(fields[12])     # utime, stime (fields 14, 15)
+    rss = re.search(r"^VmRSS:\s+(\d+)", status, re.M)
+    hwm = re.search(r"^VmHWM:\s+(\d+)", status, re.M)
+    return ticks, int(rss.group(1)) if rss else 0, int(hwm.group(1)) if hwm else 0
+
+
+def machine_ticks():
+    """(busy, total) jiffies of all CPUs from /proc/stat."""
+    with open("/proc/stat", encoding="ascii") as f:
+        v = [int(x) for x in f.readline().split()[1:]]
+    idle = v[3] + (v[4] if len(v) > 4 else 0)
+    return sum(v) - idle, sum(v)
+
+
+def children_of(root):
+    """Every descendant pid of `root`, with its role name from the command line."""
+    parent = {}
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            with open(f"/proc/{d}/stat", encoding="ascii") as f:
+                s = f.read()
+            parent[int(d)] = int(s[s.rindex(")") + 2:].split()[1])
+        except (OSError, ValueError, IndexError):
+            pass
+    out, frontier = {}, [root]
+    while frontier:
+        p = frontier.pop()
+        for c, pp in parent.items():
+            if pp == p and c not in out:
+                out[c] = role_of(c)
+                frontier.append(c)
+    return out
+
+
+def role_of(pid):
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as f:
+            argv = [a.decode(errors="replace") for a in f.read().split(b"\0") if a]
+    except OSError:
+        return None
+    if not argv:
+        return None
+    exe = os.path.basename(argv[0])
+    if exe == "skein_agent" and "--id" in argv:
+        return "agent_" + argv[argv.index("--id") + 1]
+    if exe == "skein_netem":
+        return "netem"
+    if exe in ("skein_ground", "skein_hop_bench"):
+        return "ground"
+    return None
+
+
+class Sampler:
+    def __init__(self):
+        self.samples = []  # (realtime ns, machine (busy, total), {role: (ticks, rss kB, hwm kB)})
+
+    def sample(self, pids):
+        now = time.time_ns()
+        row = {}
+        for pid, role in pids.items():
+            if role is None:
+                continue
+            v = read_proc(pid)
+            if v is not None:
+                row[role] = v
+        self.samples.append((now, machine_ticks(), row))
+
+    def window(self, t0, t1):
+        return [s for s in self.samples if t0 <= s[0] <= t1]
+
+    def process_stats(self, role, t0, t1):
+        """CPU % (mean over the window, max over 0.5 s intervals), RSS MB (mean, peak VmHWM)."""
+        pts = [(t, row[role]) for t, _, row in self.window(t0, t1) if role in row]
+        hwm = max((row[role][2] for _, _, row in self.samples if role in row), default=0)
+        if len(pts) < 2:
+            return None
+        cpu = [(b[1][0] - a[1][0]) / CLK_TCK / ((b[0] - a[0]) * 1e-9) * 100 for a, b in zip(pts, pts[1:])]
+        mean = (pts[-1][1][0] - pts[0][1][0]) / CLK_TCK / ((pts[-1][0] - pts[0][0]) * 1e-9) * 100
+        rss = [p[1][1] / 1024 for p in pts]
+        return {"cpu_pct_mean": mean, "cpu_pct_max": max(cpu), "rss_mb_mean": sum(rss) / len(rss),
+                "rss_mb_max": hwm / 1024}
+
+    def machine_busy_pct(self, t0, t1):
+        w = self.window(t0, t1)
+        if len(w) < 2:
+            return None
+        (b0, a0), (b1, a1) = w[0][1], w[-1][1]
+        return 100.0 * (b1 - b0) / max(1, a1 - a0) * os.cpu_count()
+
+
+# ---- one configuration ---------------------------------------------------------------------------
+
+class Run:
+    """The processes of one configuration; stop() ends every one of them."""
+
+    def __init__(self):
+        self.popens = []  # (name, Popen, log file)
+        self.files = []
+
+    def start(self, name, argv, log_path, stdout_path=None):
+        logf = open(log_path, "w", encoding="utf-8")
+        out = logf
+        if stdout_path:
+            out = open(stdout_path, "w", encoding="utf-8")
+            self.files.append(out)
+        # A session of its own: a Ctrl-C reaches only this script, which then stops the children.
+        p = subprocess.Popen(argv, stdout=out, stderr=logf, start_new_session=True)
+        self.popens.append((name, p, logf))
+        return p
+
+    def pids(self):
+        out = {}
+        for name, p, _ in self.popens:
+            if p.poll() is None:
+                out[p.pid] = role_of(p.pid) or ("launcher" if name == "launcher" else None)
+                if name == "launcher":
+                    out.update(children_of(p.pid))
+        return out
+
+    def stop(self):
+        saved = {s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGTERM)}
+        try:
+            self._stop()
+        finally:
+            for s, h in saved.items():
+                signal.signal(s, h)
+
+    def _stop(self):
+        targets = set()
+        for name, p, _ in self.popens:
+            if p.poll() is None:
+                targets.add(p.pid)
+                targets.update(children_of(p.pid))
+        # netem first: on SIGTERM it still writes its statistics; the rest right after.
+        netem = [pid for pid in targets if role_of(pid) == "netem"]
+        for group in (netem, [pid for pid in targets if pid not in netem]):
+            for pid in group:
+                try:
+                    os.kill(pid, signal.SIGTERM)
+                except ProcessLookupError:
+                    pass
+            deadline = time.monotonic() + STOP_GRACE_S
+            while time.monotonic() < deadline and any(alive(pid) for pid in group):
+                for _, p, _ in self.popens:
+                    p.poll()
+                time.sleep(0.05)
+        for pid in targets:
+            if alive(pid):
+                try:
+                    os.kill(pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+        for _, p, logf in self.popens:
+            try:
+                p.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                pass
+            logf.close()
+        for f in self.files:
+            f.close()
+
+
+def alive(pid):
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as f:
+            s = f.read()
+        return s[s.rindex(")") + 2] != "Z"
+    except OSError:
+        return False
+
+
+def shm_clean():
+    if shutil.which("fastdds"):
+        subprocess.run(["fastdds", "shm", "clean"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                       timeout=30)
+
+
+def read_json(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def mission_start_from_recording(db):
+    try:
+        con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+        row = con.execute("SELECT value FROM meta WHERE key = 'mission_start_time_ns'").fetchone()
+        con.close()
+        return int(row[0]) if row else None
+    except (sqlite3.Error, ValueError):
+        return None
+
+
+def run_config(args, n, rate_hz, index, work):
+    name = f"N{n}@{rate_hz:g}Hz"
+    out = os.path.join(work, f"ring{n}_{rate_hz:g}hz")
+    logs = os.path.join(out, "logs")
+    os.makedirs(logs, exist_ok=True)
+    scenario = os.path.join(out, "scenario.yaml")
+    sigma = 1.0 / rate_hz
+    steps = write_scenario(scenario, n, rate_hz, args.flight_s, args.k1, args.k2, seed=1000 + index)
+    result = {"name": name, "num_agents": n, "rate_hz": rate_hz, "sigma_s": sigma, "t_m_s": 2 * sigma,
+              "p": 0.9, "steps": steps, "flight_s": steps * sigma, "scenario": scenario, "errors": []}
+    ok, how = check_gains(args.build, scenario)
+    result["gain_check"] = how
+    log(f"{name}: gains k1 = {args.k1}, k2 = {args.k2}: {how}")
+    if not ok:
+        result["errors"].append("gains not stable for this ring: " + how)
+        return result
+
+    shm_clean()
+    domain = args.domain + index
+    common = ["--config", scenario, "--qos", args.qos, "--domain", str(domain)]
+    build = args.build
+    launcher = args.launcher
+    result["launcher"] = launcher
+    with open("/proc/loadavg", encoding="ascii") as f:
+        result["loadavg_before"] = f.read().split()[:3]
+    run = Run()
+    sampler = Sampler()
+    start_ns = None
+    budget_s = args.startup_s + steps * sigma + TAIL_S
+    t_begin = time.monotonic()
+    try:
+        if launcher == "launch":
+            p = run.start("launcher", [sys.executable, LAUNCH, *common, "--build", build, "--mode", "realtime",
+                                       "--out", out, "--timeout", str(budget_s)],
+                          os.path.join(logs, "launcher.log"), stdout_path=os.path.join(out, "summary.json"))
+            waiters = [p]
+        else:
+            run.start("netem", [os.path.join(build, "skein_netem"), *common, "--mode", "realtime",
+                                "--startup-timeout", str(args.startup_s + START_DELAY_S + 5),
+                                "--stats-json", os.path.join(out, "netem_stats.json")],
+                      os.path.join(logs, "netem.log"))
+            waiters = []
+            for i in range(1, n + 1):
+                waiters.append(run.start(f"agent_{i}", [
+                    os.path.join(build, "skein_agent"), *common, "--id", str(i), "--mode", "realtime",
+                    "--mission-timeout", str(args.startup_s + START_DELAY_S + 5),
+                    "--stats-json", os.path.join(out, f"agent_{i}_stats.json")],
+                    os.path.join(logs, f"agent_{i}.log")))
+            mission_out = os.path.join(out, "mission.out")
+            run.start("ground", [os.path.join(build, "skein_hop_bench"), "--role", "mission", *common,
+                                 "--expect-readers", str(n + 1), "--start-delay", str(START_DELAY_S),
+                                 "--match-timeout", str(args.startup_s)],
+                      os.path.join(logs, "ground.log"), stdout_path=mission_out)
+        next_sample = time.monotonic()
+        while True:
+            now = time.monotonic()
+            if now >= next_sample:
+                sampler.sample(run.pids())
+                next_sample += SAMPLE_PERIOD_S
+            if start_ns is None and launcher == "own":
+                with open(mission_out, encoding="utf-8") as f:
+                    m = re.search(r"start_time_ns (\d+)", f.read())
+                if m:
+                    start_ns = int(m.group(1))
+                    budget_s = (start_ns - time.time_ns()) * 1e-9 + (now - t_begin) + steps * sigma + TAIL_S
+            if all(w.poll() is not None for w in waiters):
+                break
+            if now - t_begin > budget_s:
+                result["errors"].append(f"not finished within {budget_s:.0f} s; stopped")
+                break
+            time.sleep(max(0.0, min(0.05, next_sample - time.monotonic())))
+        # netem finishes (and writes its stats) tau_m + 4 steps after the last one, later if it has a
+        # backlog of held samples to write.
+        deadline = time.monotonic() + NETEM_DRAIN_S
+        while time.monotonic() < deadline and not os.path.exists(os.path.join(out, "netem_stats.json")):
+            time.sleep(0.05)
+    finally:
+        run.stop()
+    result["wall_s"] = time.monotonic() - t_begin
+    if launcher == "launch":
+        start_ns = mission_start_from_recording(os.path.join(out, "recording.sqlite"))
+        summary = read_json(os.path.join(out, "summary.json"))
+        if summary:
+            result["ground_summary"] = summary
+    result["mission_start_time_ns"] = start_ns
+    with open("/proc/loadavg", encoding="ascii") as f:
+        result["loadavg_after"] = f.read().split()[:3]
+    summarize(result, sampler, out, n, start_ns, steps * sigma)
+    return result
+
+
+def summarize(result, sampler, out, n, start_ns, flight_s):
+    # Agents' own statistics.
+    stats = [read_json(os.path.join(out, f"agent_{i}_stats.json")) for i in range(1, n + 1)]
+    missing = [i + 1 for i, s in enumerate(stats) if s is None]
+    stats = [s for s in stats if s is not None]
+    if missing:
+        result["errors"].append(f"{len(missing)} agents wrote no stats: {missing[:10]}")
+    if stats:
+        ticks = sum(s["ticks"] for s in stats)
+        late = sum(s["late_ticks"] for s in stats)
+        p50s = sorted(s["jitter_p50_us"] for s in stats)
+        p99s = sorted(s["jitter_p99_us"] for s in stats)
+        result["agents"] = {
+            "reported": len(stats), "ticks": ticks, "late_ticks": late,
+            "deadline_miss_pct": 100.0 * late / ticks if ticks else None,
+            "jitter_p50_us_median": p50s[len(p50s) // 2],
+            "jitter_p99_us_median": p99s[len(p99s) // 2],
+            "jitter_p99_us_worst": p99s[-1],
+            "jitter_max_us": max(s["jitter_max_us"] for s in stats),
+            "stale_drops": sum(s["stale_drops"] for s in stats),
+            "stale_drops_per_agent_max": max(s["stale_drops"] for s in stats),
+            "rejected": sum(s["rejected"] for s in stats),
+        }
+    netem = read_json(os.path.join(out, "netem_stats.json"))
+    if netem:
+        result["netem"] = dict(netem)
+        result["netem"]["samples_per_s_flight"] = netem["relayed"] / flight_s
+    else:
+        result["errors"].append("netem wrote no stats")
+    # Resources over the flight window (or the whole run if the start time is unknown).
+    if start_ns is None:
+        result["errors"].append("mission start time unknown; resources over the whole run")
+        t0, t1 = 0, 1 << 62
+    else:
+        t0, t1 = start_ns, start_ns + int(flight_s * 1e9)
+    per = {}
+    roles = set()
+    for _, _, row in sampler.samples:
+        roles.update(row)
+    for role in sorted(roles):
+        s = sampler.process_stats(role, t0, t1)
+        if s is not None:
+            per[role] = s
+    agents = [v for k, v in per.items() if k.startswith("agent_")]
+    res = {}
+    if agents:
+        res["agent"] = {
+            "count": len(agents),
+            "cpu_pct_mean": sum(a["cpu_pct_mean"] for a in agents) / len(agents),
+            "cpu_pct_max": max(a["cpu_pct_max"] for a in agents),
+            "rss_mb_mean": sum(a["rss_mb_mean"] for a in agents) / len(agents),
+            "rss_mb_max": max(a["rss_mb_max"] for a in agents),
+        }
+    for role in ("netem", "ground", "launcher"):
+        if role in per:
+            res[role] = per[role]
+    total = sum(v["cpu_pct_mean"] for v in per.values())
+    res["swarm_cpu_pct_total"] = total
+    res["machine_busy_pct"] = sampler.machine_busy_pct(t0, t1)
+    res["cpu_pct_available"] = 100.0 * os.cpu_count()
+    result["resources"] = res
+    result["samples_taken"] = len(sampler.samples)
+
+
+# ---- report --------------------------------------------------------------------------------------
+
+def fmt(v, spec=".1f"):
+    return "-" if v is None else format(v, spec)
+
+
+def print_config(r):
+    print(f"\n== {r['name']}: ring of {r['num_agents']}, sigma {r['sigma_s']:g} s, t_m {r['t_m_s']:g} s, "
+          f"p {r['p']}, {r['steps']} steps ({r['flight_s']:.0f} s), launcher {r.get('launcher', '-')}, "
+          f"wall {r.get('wall_s', 0):.0f} s ==")
+    print(f"gains: {r.get('gain_check', '-')}; load average before/after: "
+          f"{' '.join(r.get('loadavg_before', []))} / {' '.join(r.get('loadavg_after', []))}")
+    a = r.get("agents")
+    if a:
+        print(f"deadline misses: {a['late_ticks']} of {a['ticks']} ticks = {a['deadline_miss_pct']:.3f} %"
+              f"   (agents reporting {a['reported']}/{r['num_agents']})")
+        print(f"loop jitter [us]: p50 {a['jitter_p50_us_median']:.0f} (median agent), "
+              f"p99 {a['jitter_p99_us_median']:.0f} (median agent) / {a['jitter_p99_us_worst']:.0f} (worst agent), "
+              f"max {a['jitter_max_us']:.0f}")
+        print(f"stale drops (age > t_m): {a['stale_drops']} (worst agent {a['stale_drops_per_agent_max']}); "
+              f"rejected samples: {a['rejected']}")
+    res = r.get("resources", {})
+    print(f"{'process':<14}{'CPU % mean':>12}{'CPU % max':>12}{'RSS MB mean':>13}{'RSS MB max':>12}")
+    if "agent" in res:
+        g = res["agent"]
+        print(f"{'agent (x' + str(g['count']) + ')':<14}{g['cpu_pct_mean']:>12.1f}{g['cpu_pct_max']:>12.1f}"
+              f"{g['rss_mb_mean']:>13.1f}{g['rss_mb_max']:>12.1f}")
+    for role in ("netem", "ground", "launcher"):
+        if role in res:
+            g = res[role]
+            print(f"{role:<14}{g['cpu_pct_mean']:>12.1f}{g['cpu_pct_max']:>12.1f}{g['rss_mb_mean']:>13.1f}"
+                  f"{g['rss_mb_max']:>12.1f}")
+    if res:
+        print(f"swarm CPU total {fmt(res.get('swarm_cpu_pct_total'))} % of {res['cpu_pct_available']:.0f} %; "
+              f"machine busy {fmt(res.get('machine_busy_pct'))} % (the rest is other work on the host)")
+    nm = r.get("netem")
+    if nm:
+        print(f"netem: {nm['samples_per_s_flight']:.0f} samples/s over the flight ({nm['relayed']} relayed; "
+              f"netem's own figure {nm['samples_per_s']:.0f}/s), dropped over t_m {nm['dropped_over_t_m']}, "
+              f"hold lateness p50 {nm['hold_lateness_p50_us']:.0f} us, p99 {nm['hold_lateness_p99_us']:.0f} us")
+    for e in r["errors"]:
+        print(f"ERROR: {e}")
+
+
+def targets(results):
+    out = []
+    for r in results:
+        a = r.get("agents")
+        if r["num_agents"] == 64 and r["rate_hz"] == 10:
+            v = a["deadline_miss_pct"] if a else None
+            out.append({"target": "64 agents at 10 Hz: deadline misses < 0.1 %", "config": r["name"],
+                        "value": v, "met": v is not None and v < MISS_TARGET_PCT and not r["errors"]})
+        if r["num_agents"] == 16 and r["rate_hz"] == 50:
+            v = a["jitter_p99_us_worst"] if a else None
+            out.append({"target": "16 agents at 50 Hz: loop jitter p99 < 1 ms (worst agent)", "config": r["name"],
+                        "value": v, "met": v is not None and v < JITTER_P99_TARGET_US and not r["errors"]})
+    return out
+
+
+def print_summary(results, tgts):
+    print("\n== summary ==")
+    print(f"{'config':<12}{'miss %':>9}{'jit p50':>9}{'jit p99':>9}{'jit max':>10}{'agent CPU%':>12}"
+          f"{'netem CPU%':>12}{'agent RSS':>11}{'netem RSS':>11}{'netem smp/s':>13}")
+    for r in results:
+        a, res, nm = r.get("agents") or {}, r.get("resources", {}), r.get("netem") or {}
+        ag, ne = res.get("agent", {}), res.get("netem", {})
+        print(f"{r['name']:<12}{fmt(a.get('deadline_miss_pct'), '.3f'):>9}{fmt(a.get('jitter_p50_us_median'), '.0f'):>9}"
+              f"{fmt(a.get('jitter_p99_us_worst'), '.0f'):>9}{fmt(a.get('jitter_max_us'), '.0f'):>10}"
+              f"{fmt(ag.get('cpu_pct_mean')):>12}{fmt(ne.get('cpu_pct_mean')):>12}"
+              f"{fmt(ag.get('rss_mb_max')):>11}{fmt(ne.get('rss_mb_max')):>11}"
+              f"{fmt(nm.get('samples_per_s_flight'), '.0f'):>13}")
+    print("(jitter in us: p50 of the median agent, p99 and max of the worst agent; CPU % mean per process; "
+          "RSS MB = peak VmHWM)")
+    for t in tgts:
+        print(f"target {t['target']}: {t['config']} = {fmt(t['value'], '.3f')} -> {'met' if t['met'] else 'NOT met'}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.environ.get("SKEIN_BUILD_DIR", os.path.join(SOURCE, "build")),
+                    help="build directory with skein_agent, skein_netem, skein_hop_bench (and skein_ground)")
+    ap.add_argument("--qos", default=os.path.join(SOURCE, "config", "qos.yaml"), help="DDS settings YAML")
+    ap.add_argument("--configs", default=DEFAULT_CONFIGS, help="comma-separated NxRATE_HZ (default %(default)s)")
+    ap.add_argument("--flight-s", type=float, default=20.0, help="seconds of flight per configuration")
+    ap.add_argument("--startup-s", type=float, default=25.0,
+                    help="seconds allowed from the first process to the mission start")
+    ap.add_argument("--launcher", choices=["auto", "launch", "own"], default="auto")
+    ap.add_argument("--domain", type=int, default=90, help="DDS domain of the first configuration (+1 each)")
+    ap.add_argument("--k1", type=float, default=1.0, help="gain on the position error [1/s^2]")
+    ap.add_argument("--k2", type=float, default=1.5, help="gain on the velocity error [1/s]")
+    ap.add_argument("--json", help="write all results as JSON to this file")
+    ap.add_argument("--work", help="directory for scenarios, logs and stats (default: a new temp dir)")
+    args = ap.parse_args()
+    args.build = os.path.abspath(args.build)
+    args.qos = os.path.abspath(args.qos)
+    if args.launcher == "auto":
+        args.launcher = "launch" if os.path.exists(os.path.join(args.build, "skein_ground")) else "own"
+    need = ["skein_agent", "skein_netem", "skein_ground" if args.launcher == "launch" else "skein_hop_bench"]
+    for b in need:
+        if not os.path.exists(os.path.join(args.build, b)):
+            sys.exit(f"swarm_scale_bench: {os.path.join(args.build, b)} not found (--build)")
+    configs = []
+    for c in args.configs.split(","):
+        m = re.fullmatch(r"\s*(\d+)x(\d+(?:\.\d+)?)\s*", c)
+        if not m:
+            sys.exit(f"swarm_scale_bench: bad --configs entry '{c}' (want NxRATE_HZ, e.g. 64x10)")
+        configs.append((int(m.group(1)), float(m.group(2))))
+    work = os.path.abspath(args.work) if args.work else tempfile.mkdtemp(prefix="skein_scale_")
+    os.makedirs(work, exist_ok=True)
+    log(f"work dir {work}")
+
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGINT, on_signal)
+    results = []
+    try:
+        for k, (n, rate) in enumerate(configs):
+            log(f"configuration {k + 1}/{len(configs)}: {n} agents at {rate:g} Hz")
+            r = run_config(args, n, rate, k, work)
+            results.append(r)
+            print_config(r)
+            sys.stdout.flush()
+    except Interrupted as e:
+        log(f"interrupted ({e}); every child has been stopped; partial results below")
+    tgts = targets(results)
+    print_summary(results, tgts)
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as f:
+            json.dump({"bench": "swarm_scale_bench", "cpus": os.cpu_count(), "work": work,
+                       "configs": results, "targets": tgts}, f, indent=2)
+    shm_clean()
+    return 0 if results and all(not r["errors"] for r in results) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
