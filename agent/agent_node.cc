@@ -73,7 +73,8 @@ class AgentNode {
 
  private:
   bool WaitForMission() {
-    const std::int64_t deadline = cli::NowMonotonicNs() + static_cast<std::int64_t>(opt_.mission_timeout_s * kNsPerS);
+    const std::int64_t deadline =
+        cli::NowMonotonicNs() + static_cast<std::int64_t>(opt_.mission_timeout_s * kNsPerS);
     cli::Log(name_, "waiting for the mission");
     while (!cli::StopRequested() && cli::NowMonotonicNs() < deadline) {
       mission_in_.Wait(std::chrono::milliseconds(100));
@@ -132,7 +133,8 @@ class AgentNode {
     if (!IsNeighbour(src - 1)) return core::SampleVerdict::kNotNeighbour;
     if (ls.delay_steps() < 0) return core::SampleVerdict::kFuture;
     const std::int64_t sample_step = ls.for_step() - ls.delay_steps();
-    if (ls.state().step() != std::max<std::int64_t>(0, sample_step)) return core::SampleVerdict::kSpoofed;
+    if (ls.state().step() != std::max<std::int64_t>(0, sample_step))
+      return core::SampleVerdict::kSpoofed;
     return core::CheckSample(limits_, src, 0, std::max<std::int64_t>(0, sample_step), t,
                              dds::FromMsg(ls.state()));
   }
@@ -179,7 +181,8 @@ class AgentNode {
   // ---- lockstep: netem releases each step; wait for exactly the samples it announced ----------
   int RunLockstep() {
     const std::int64_t steps = mission_.num_steps();
-    Publish(0, controller_->state(), {0, 0, 0}, -1, msg::kStateFlagInitial | msg::kStateFlagRunning);
+    Publish(0, controller_->state(), {0, 0, 0}, -1,
+            msg::kStateFlagInitial | msg::kStateFlagRunning);
     std::map<std::int64_t, std::vector<dds::Received<msg::LinkSample>>> pending;
     std::optional<msg::ClockTick> tick;
     std::int64_t last_republish = cli::NowMonotonicNs();
@@ -225,7 +228,8 @@ class AgentNode {
       }
       pending.erase(pending.begin(), pending.upper_bound(t));
       std::sort(used.begin(), used.end(), [](const auto& a, const auto& b) { return a.j < b.j; });
-      used.erase(std::unique(used.begin(), used.end(), [](const auto& a, const auto& b) { return a.j == b.j; }),
+      used.erase(std::unique(used.begin(), used.end(),
+                             [](const auto& a, const auto& b) { return a.j == b.j; }),
                  used.end());
       NoteNeighbours(t, used);
       const core::AgentStepResult res = controller_->Step(used);
@@ -256,8 +260,8 @@ class AgentNode {
   void Absorb(std::int64_t k, std::map<int, Latest>* latest) {
     auto keep = [&](int src, std::int64_t step, std::int64_t src_time, const msg::AgentState& st) {
       // A neighbour's state of step k+1 can legitimately arrive before our tick k: not future.
-      const core::SampleVerdict v = core::CheckSample(limits_, src, 0, std::min(step, k), k + 1,
-                                                      dds::FromMsg(st));
+      const core::SampleVerdict v =
+          core::CheckSample(limits_, src, 0, std::min(step, k), k + 1, dds::FromMsg(st));
       if (step > k + 1) {
         Count(core::SampleVerdict::kFuture);
         return;
@@ -309,14 +313,16 @@ class AgentNode {
     const double sigma = spec_.sigma_s;
     const double t_m = spec_.delays.t_m_s;
     if (t_m < sigma) {
-      cli::Log(name_, "realtime needs t_m >= sigma (a neighbour's newest sample is one period old)");
+      cli::Log(name_,
+               "realtime needs t_m >= sigma (a neighbour's newest sample is one period old)");
       return 2;
     }
     // Step k is due at start_time + k sigma; map that realtime epoch to the monotonic clock once.
     const std::int64_t offset = cli::NowRealtimeNs() - cli::NowMonotonicNs();
     const std::int64_t start_mono = mission_.start_time_ns() - offset;
     const auto period_ns = static_cast<std::int64_t>(std::llround(sigma * kNsPerS));
-    Publish(0, controller_->state(), {0, 0, 0}, -1, msg::kStateFlagInitial | msg::kStateFlagRunning);
+    Publish(0, controller_->state(), {0, 0, 0}, -1,
+            msg::kStateFlagInitial | msg::kStateFlagRunning);
     std::map<int, Latest> latest;
     std::vector<double> lateness_ns;
     while (!cli::StopRequested() && controller_->step() < steps) {

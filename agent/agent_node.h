@@ -11,9 +11,9 @@
 namespace skein::agent {
 
 struct AgentOptions {
-  int id = 1;                      ///< 1-based agent id
-  bool realtime = false;           ///< false: lockstep (netem is the clock)
-  bool use_netem = true;           ///< false (realtime only): read peers' states directly
+  int id = 1;             ///< 1-based agent id
+  bool realtime = false;  ///< false: lockstep (netem is the clock)
+  bool use_netem = true;  ///< false (realtime only): read peers' states directly
   double mission_timeout_s = 60.0;
   double sample_timeout_s = 10.0;  ///< lockstep: how long to wait for a step's samples
   std::string stats_json;          ///< realtime: write loop-jitter statistics here

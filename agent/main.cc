@@ -13,14 +13,16 @@ namespace {
 
 std::vector<skein::cli::OptionSpec> Options() {
   auto o = skein::cli::CommonDdsOptions();
-  o.insert(o.end(), {
-                        {"id", "agent id, 1..N", true, ""},
-                        {"mode", "lockstep (netem is the clock) or realtime", true, "lockstep"},
-                        {"no-netem", "realtime: read peers' states directly (the network is the delay)", false, ""},
-                        {"mission-timeout", "seconds to wait for the mission", true, "60"},
-                        {"stats-json", "realtime: write loop-jitter statistics to this file", true, ""},
-                        {"force", "run even if the gains are not delay-free stable", false, ""},
-                    });
+  o.insert(o.end(),
+           {
+               {"id", "agent id, 1..N", true, ""},
+               {"mode", "lockstep (netem is the clock) or realtime", true, "lockstep"},
+               {"no-netem", "realtime: read peers' states directly (the network is the delay)",
+                false, ""},
+               {"mission-timeout", "seconds to wait for the mission", true, "60"},
+               {"stats-json", "realtime: write loop-jitter statistics to this file", true, ""},
+               {"force", "run even if the gains are not delay-free stable", false, ""},
+           });
   return o;
 }
 
@@ -29,8 +31,8 @@ std::vector<skein::cli::OptionSpec> Options() {
 int main(int argc, char** argv) {
   using namespace skein;
   try {
-    const cli::Args args(argc, argv, "skein_agent", "One UAV of the swarm (paper Eq. 12/21 over Fast DDS).",
-                         Options());
+    const cli::Args args(argc, argv, "skein_agent",
+                         "One UAV of the swarm (paper Eq. 12/21 over Fast DDS).", Options());
     if (args.help_requested()) {
       std::cout << args.Usage();
       return 0;
@@ -44,7 +46,8 @@ int main(int argc, char** argv) {
       throw cli::UsageError("--id must be in 1.." + std::to_string(spec.num_agents));
     }
     const std::string mode = args.GetOr("mode", "lockstep");
-    if (mode != "lockstep" && mode != "realtime") throw cli::UsageError("--mode must be lockstep or realtime");
+    if (mode != "lockstep" && mode != "realtime")
+      throw cli::UsageError("--mode must be lockstep or realtime");
     opt.realtime = mode == "realtime";
     opt.use_netem = !args.Has("no-netem");
     if (!opt.use_netem && !opt.realtime) throw cli::UsageError("--no-netem needs --mode realtime");

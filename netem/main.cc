@@ -12,14 +12,17 @@ namespace {
 
 std::vector<skein::cli::OptionSpec> Options() {
   auto o = skein::cli::CommonDdsOptions();
-  o.insert(o.end(), {
-                        {"mode", "lockstep (netem is the clock) or realtime", true, "lockstep"},
-                        {"continuous-delay", "realtime: delays uniform in [0, t_m] seconds, not whole steps", false, ""},
-                        {"startup-timeout", "seconds to wait for the mission and every agent", true, "60"},
-                        {"agent-timeout", "lockstep: seconds of silence before an agent is presumed dead", true, "3"},
-                        {"stats-json", "write relay statistics to this file", true, ""},
-                        {"set", "publish this runtime change file to a running netem and exit", true, ""},
-                    });
+  o.insert(o.end(),
+           {
+               {"mode", "lockstep (netem is the clock) or realtime", true, "lockstep"},
+               {"continuous-delay", "realtime: delays uniform in [0, t_m] seconds, not whole steps",
+                false, ""},
+               {"startup-timeout", "seconds to wait for the mission and every agent", true, "60"},
+               {"agent-timeout", "lockstep: seconds of silence before an agent is presumed dead",
+                true, "3"},
+               {"stats-json", "write relay statistics to this file", true, ""},
+               {"set", "publish this runtime change file to a running netem and exit", true, ""},
+           });
   return o;
 }
 
@@ -28,9 +31,10 @@ std::vector<skein::cli::OptionSpec> Options() {
 int main(int argc, char** argv) {
   using namespace skein;
   try {
-    const cli::Args args(argc, argv, "skein_netem",
-                         "Link-failure and delay emulator between skein agents (and the lockstep clock).",
-                         Options());
+    const cli::Args args(
+        argc, argv, "skein_netem",
+        "Link-failure and delay emulator between skein agents (and the lockstep clock).",
+        Options());
     if (args.help_requested()) {
       std::cout << args.Usage();
       return 0;
@@ -41,7 +45,8 @@ int main(int argc, char** argv) {
     const core::SwarmSpec spec = config::LoadSwarmSpec(args.Require("config"));
     netem::NetemOptions opt;
     const std::string mode = args.GetOr("mode", "lockstep");
-    if (mode != "lockstep" && mode != "realtime") throw cli::UsageError("--mode must be lockstep or realtime");
+    if (mode != "lockstep" && mode != "realtime")
+      throw cli::UsageError("--mode must be lockstep or realtime");
     opt.realtime = mode == "realtime";
     opt.continuous_delay = args.Has("continuous-delay");
     opt.startup_timeout_s = args.GetDouble("startup-timeout", 60.0);

@@ -39,7 +39,8 @@ constexpr const char* kName = "netem";
 
 class NetemNode {
  public:
-  NetemNode(const core::SwarmSpec& spec, const config::DdsSettings& settings, const NetemOptions& opt)
+  NetemNode(const core::SwarmSpec& spec, const config::DdsSettings& settings,
+            const NetemOptions& opt)
       : spec_(spec),
         opt_(opt),
         timing_{spec.sigma_s, spec.delays.t_m_s, opt.realtime},
@@ -91,12 +92,14 @@ class NetemNode {
   }
 
   bool WaitForMission() {
-    const auto deadline = cli::NowMonotonicNs() + static_cast<std::int64_t>(opt_.startup_timeout_s * kNsPerS);
+    const auto deadline =
+        cli::NowMonotonicNs() + static_cast<std::int64_t>(opt_.startup_timeout_s * kNsPerS);
     cli::Log(kName, "waiting for the mission");
     while (!cli::StopRequested() && cli::NowMonotonicNs() < deadline) {
       mission_in_.Wait(std::chrono::milliseconds(100));
       for (const auto& m : mission_in_.Take()) {
-        if (m.writer != dds::kGroundParticipantName || m.data.num_agents() != static_cast<std::uint32_t>(spec_.num_agents)) {
+        if (m.writer != dds::kGroundParticipantName ||
+            m.data.num_agents() != static_cast<std::uint32_t>(spec_.num_agents)) {
           cli::Log(kName, "ignoring a mission from '" + m.writer + "'");
           continue;
         }
@@ -135,8 +138,8 @@ class NetemNode {
     counters_.Add(v);
     if (v == core::SampleVerdict::kAccepted) return;
     cli::Log(kName, "rejected a state claiming agent " + std::to_string(id) + ": " +
-                        std::string(core::VerdictName(v)) + " (" + std::to_string(counters_.rejected()) +
-                        " rejected so far)");
+                        std::string(core::VerdictName(v)) + " (" +
+                        std::to_string(counters_.rejected()) + " rejected so far)");
   }
 
   void ApplyChanges(std::int64_t step) {
@@ -168,7 +171,8 @@ class NetemNode {
       if (!it->links().empty()) {
         spec_.edges.clear();
         for (std::size_t k = 0; k + 1 < it->links().size(); k += 2) {
-          spec_.edges.push_back({static_cast<int>(it->links()[k]) - 1, static_cast<int>(it->links()[k + 1]) - 1});
+          spec_.edges.push_back(
+              {static_cast<int>(it->links()[k]) - 1, static_cast<int>(it->links()[k + 1]) - 1});
         }
         spec_.delays.channel_per_link.clear();
         os << " " << spec_.edges.size() << " links";
@@ -199,7 +203,8 @@ class NetemNode {
 
   bool WaitForEndpoints() {
     // Volatile samples written before a reader matches are lost: wait for every agent's readers.
-    const auto deadline = cli::NowMonotonicNs() + static_cast<std::int64_t>(opt_.startup_timeout_s * kNsPerS);
+    const auto deadline =
+        cli::NowMonotonicNs() + static_cast<std::int64_t>(opt_.startup_timeout_s * kNsPerS);
     const int n = spec_.num_agents;
     while (!cli::StopRequested() && cli::NowMonotonicNs() < deadline) {
       Absorb(0);
@@ -360,7 +365,8 @@ class NetemNode {
         queue.pop();
       }
       const std::int64_t next_due = queue.empty() ? now_rt + 2'000'000 : queue.top().due_rt_ns;
-      const std::int64_t wait = std::clamp<std::int64_t>(next_due - cli::NowRealtimeNs(), 0, 2'000'000);
+      const std::int64_t wait =
+          std::clamp<std::int64_t>(next_due - cli::NowRealtimeNs(), 0, 2'000'000);
       if (wait > 0) state_in_.Wait(std::chrono::nanoseconds(wait));
     }
     const double elapsed = static_cast<double>(cli::NowMonotonicNs() - start) * 1e-9;
@@ -392,8 +398,9 @@ class NetemNode {
       d.sample_step = s;
       double delay_s = d.delay_steps * spec_.sigma_s;
       if (opt_.continuous_delay) {
-        const std::uint64_t u = core::Draw(core::MakeStepKey(spec_.seed, s), core::DrawStream::kChannelDelay,
-                                           core::ChannelEntity(j, i));
+        const std::uint64_t u =
+            core::Draw(core::MakeStepKey(spec_.seed, s), core::DrawStream::kChannelDelay,
+                       core::ChannelEntity(j, i));
         delay_s = core::ToUnit(u) * spec_.tau_m() * spec_.sigma_s;
       }
       if (delay_s > drop_above_s_ + 1e-9) {
@@ -481,7 +488,8 @@ int PublishChange(const std::string& change_file, const config::DdsSettings& set
     cli::SleepUntilMonotonic(cli::NowMonotonicNs() + 50'000'000);
   }
   if (out.matched() == 0) {
-    std::cerr << "skein_netem --set: no running netem found on domain " << settings.domain_id << '\n';
+    std::cerr << "skein_netem --set: no running netem found on domain " << settings.domain_id
+              << '\n';
     return 1;
   }
   out.Write(m);

@@ -12,7 +12,7 @@ namespace skein::netem {
 
 struct NetemOptions {
   bool realtime = false;
-  bool continuous_delay = false;   ///< realtime: delay uniform in [0, t_max] seconds, not steps
+  bool continuous_delay = false;    ///< realtime: delay uniform in [0, t_max] seconds, not steps
   double startup_timeout_s = 60.0;  ///< wait for every agent's first state
   double agent_timeout_s = 3.0;     ///< lockstep: a live agent silent this long is presumed dead
   std::string stats_json;           ///< write throughput/latency statistics here

@@ -11,8 +11,8 @@
 #include "skein/cli/output.h"
 #include "skein/cli/run_output.h"
 #include "skein/config/load.h"
-#include "skein/core/simulator.h"
 #include "skein/core/gain_gate.h"
+#include "skein/core/simulator.h"
 
 namespace {
 
@@ -64,20 +64,20 @@ int Run(const skein::cli::Args& args) {
   }
   std::unique_ptr<skein::cli::StatesCsvWriter> states;
   std::unique_ptr<skein::cli::LinksCsvWriter> links;
-  if (states_path) states = std::make_unique<skein::cli::StatesCsvWriter>(*states_path, spec.sigma_s);
+  if (states_path)
+    states = std::make_unique<skein::cli::StatesCsvWriter>(*states_path, spec.sigma_s);
   if (links_path) links = std::make_unique<skein::cli::LinksCsvWriter>(*links_path);
 
   const bool progress = !args.Has("quiet");
   const std::int64_t tick = std::max<std::int64_t>(1, spec.steps / 10);
   const auto t0 = std::chrono::steady_clock::now();
-  const core::SimulationSummary summary =
-      core::RunSimulation(spec, [&](const core::StepView& v) {
-        if (states) states->Write(v);
-        if (links) links->Write(v);
-        if (progress && (v.step + 1) % tick == 0 && spec.steps >= 10000) {
-          std::cerr << "skein-sim: step " << v.step + 1 << "/" << spec.steps << '\n';
-        }
-      });
+  const core::SimulationSummary summary = core::RunSimulation(spec, [&](const core::StepView& v) {
+    if (states) states->Write(v);
+    if (links) links->Write(v);
+    if (progress && (v.step + 1) % tick == 0 && spec.steps >= 10000) {
+      std::cerr << "skein-sim: step " << v.step + 1 << "/" << spec.steps << '\n';
+    }
+  });
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -90,8 +90,9 @@ int Run(const skein::cli::Args& args) {
     skein::cli::JsonWriter w(std::cout);
     skein::cli::WriteSummaryJson(w, summary);
   } else {
-    std::cout << "scenario " << (spec.name.empty() ? args.Require("config") : spec.name) << ": N = "
-              << spec.num_agents << ", sigma = " << spec.sigma_s << " s, tau_m = " << spec.tau_m()
+    std::cout << "scenario " << (spec.name.empty() ? args.Require("config") : spec.name)
+              << ": N = " << spec.num_agents << ", sigma = " << spec.sigma_s
+              << " s, tau_m = " << spec.tau_m()
               << (spec.delay_compensated ? ", delay-compensated" : "") << '\n'
               << skein::cli::FormatSummary(summary);
     if (states_path) std::cout << "states: " << *states_path << '\n';

@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include "paper_spec.h"
 #include "skein/core/link_relay.h"
 #include "skein/core/simulator.h"
-#include "paper_spec.h"
 
 namespace skein::core {
 namespace {

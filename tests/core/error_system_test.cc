@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "skein/core/simulator.h"
 #include "paper_spec.h"
+#include "skein/core/simulator.h"
 
 namespace skein::core {
 namespace {
@@ -49,9 +49,11 @@ void ExpectPhiRecursionMatches(const SwarmSpec& spec) {
   double max_one_step = 0.0, max_product = 0.0;
   for (std::int64_t t = t0; t + 1 < static_cast<std::int64_t>(rec.delta_x.size()) && t < t0 + 400;
        ++t) {
-    const Eigen::MatrixXd phi = CalcErrorSystemMatrix(topo, spec.gains, spec.sigma_s, tau_m, rec.network[t]);
+    const Eigen::MatrixXd phi =
+        CalcErrorSystemMatrix(topo, spec.gains, spec.sigma_s, tau_m, rec.network[t]);
     const Eigen::VectorXd want = Stack(rec.delta_x, t + 1, tau_m);
-    max_one_step = std::max(max_one_step, (phi * Stack(rec.delta_x, t, tau_m) - want).cwiseAbs().maxCoeff());
+    max_one_step =
+        std::max(max_one_step, (phi * Stack(rec.delta_x, t, tau_m) - want).cwiseAbs().maxCoeff());
     x = phi * x;
     max_product = std::max(max_product, (x - want).cwiseAbs().maxCoeff());
   }
@@ -85,7 +87,8 @@ TEST(ErrorSystemTest, PrintedProtocolWithMovingFormationDoesNot) {
   const Topology topo(spec.num_agents, spec.edges);
   double worst = 0.0;
   for (std::int64_t t = 2; t < 200; ++t) {
-    const Eigen::MatrixXd phi = CalcErrorSystemMatrix(topo, spec.gains, spec.sigma_s, 2, rec.network[t]);
+    const Eigen::MatrixXd phi =
+        CalcErrorSystemMatrix(topo, spec.gains, spec.sigma_s, 2, rec.network[t]);
     worst = std::max(worst, (phi * Stack(rec.delta_x, t, 2) - Stack(rec.delta_x, t + 1, 2)).norm());
   }
   EXPECT_GT(worst, 1e-3);
@@ -108,7 +111,8 @@ TEST(ErrorSystemTest, NoDelayPhiIsTheKroneckerForm) {
   Eigen::MatrixXd want(8, 8);
   for (int i = 0; i < 4; ++i) {
     for (int j = 0; j < 4; ++j) {
-      want.block<2, 2>(2 * i, 2 * j) = (i == j ? a : Eigen::Matrix2d::Zero().eval()) - il(i, j) * bk;
+      want.block<2, 2>(2 * i, 2 * j) =
+          (i == j ? a : Eigen::Matrix2d::Zero().eval()) - il(i, j) * bk;
     }
   }
   EXPECT_LT((phi - want).cwiseAbs().maxCoeff(), 1e-15);

@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include "paper_spec.h"
 #include "skein/core/reference.h"
 #include "skein/core/trajectory.h"
-#include "paper_spec.h"
 
 namespace skein::core {
 namespace {

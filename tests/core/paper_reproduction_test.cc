@@ -8,9 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include "paper_spec.h"
 #include "skein/config/load.h"
 #include "skein/core/simulator.h"
-#include "paper_spec.h"
 
 namespace skein::core {
 namespace {
@@ -42,12 +42,14 @@ TEST(PaperReproductionTest, ConsistentFormationConvergesWithoutDelay) {
 // c(t) = -(P(t+1) - 2 P(t) + P(t-1)) = 4 sin^2(w/2) P(t). The agents' phases (0, pi/2, pi, 3pi/2)
 // form the k = 1 Fourier mode of the ring, an eigenvector of I + L with lambda = 1 + 2 - 2cos(pi/2)
 // = 3. In steady state each agent's planar error is a rotating vector of constant length
-//   A = 4 sin^2(w/2) R |H(e^{jw})|,  H(z) = (z - 1 + s lambda k2) / ((z-1)(z-1+s lambda k2) + s^2 lambda k1).
+//   A = 4 sin^2(w/2) R |H(e^{jw})|,  H(z) = (z - 1 + s lambda k2) / ((z-1)(z-1+s lambda k2) + s^2
+//   lambda k1).
 double PrintedCircleSteadyError(double sigma, double k1, double k2, double radius, double w) {
   const double lambda = 3.0;
   const std::complex<double> z = std::polar(1.0, w);
   const std::complex<double> num = z - 1.0 + sigma * lambda * k2;
-  const std::complex<double> den = (z - 1.0) * (z - 1.0 + sigma * lambda * k2) + sigma * sigma * lambda * k1;
+  const std::complex<double> den =
+      (z - 1.0) * (z - 1.0 + sigma * lambda * k2) + sigma * sigma * lambda * k1;
   return 4.0 * std::pow(std::sin(w / 2), 2) * radius * std::abs(num / den);
 }
 
@@ -60,7 +62,8 @@ TEST(PaperReproductionTest, PrintedFormationLeavesTheDerivedSteadyError) {
   const SimulationSummary s = RunSimulation(spec, [&](const StepView& v) {
     if (v.step < 2500) return;
     for (std::size_t i = 0; i < v.states.size(); ++i) {
-      const double e = std::hypot(v.states[i].pos[0] - v.refs[i].pos[0], v.states[i].pos[1] - v.refs[i].pos[1]);
+      const double e =
+          std::hypot(v.states[i].pos[0] - v.refs[i].pos[0], v.states[i].pos[1] - v.refs[i].pos[1]);
       lo = std::min(lo, e);
       hi = std::max(hi, e);
     }
@@ -95,7 +98,8 @@ TEST_P(DeploymentTest, AgentsEndWithinAMillimetreOfTheTargets) {
     for (std::int64_t t = 0; t < spec.steps; ++t) sim.Step();
     for (int i = 0; i < 4; ++i) {
       const Vec3& p = sim.states()[i].pos;
-      const double d = std::hypot(p[0] - c.targets[i][0], p[1] - c.targets[i][1], p[2] - c.targets[i][2]);
+      const double d =
+          std::hypot(p[0] - c.targets[i][0], p[1] - c.targets[i][1], p[2] - c.targets[i][2]);
       // The paper prints targets to 4 decimals (2.2361 for sqrt(5)); allow that rounding too.
       EXPECT_LT(d, 1e-3) << c.file << " agent " << i + 1 << " tau_m " << tau_m;
     }

@@ -22,7 +22,8 @@ TEST(RandomTest, DrawIsAPureFunctionOfItsCounter) {
   const StepKey a = MakeStepKey(42, 7);
   const std::uint64_t first = Draw(a, DrawStream::kChannelDelay, ChannelEntity(1, 2));
   // Interleave unrelated draws: the value must not change.
-  for (int k = 0; k < 10; ++k) Draw(MakeStepKey(42, k), DrawStream::kLinkSurvival, LinkEntity(0, 1));
+  for (int k = 0; k < 10; ++k)
+    Draw(MakeStepKey(42, k), DrawStream::kLinkSurvival, LinkEntity(0, 1));
   EXPECT_EQ(Draw(MakeStepKey(42, 7), DrawStream::kChannelDelay, ChannelEntity(1, 2)), first);
   EXPECT_NE(Draw(a, DrawStream::kChannelDelay, ChannelEntity(2, 1)), first);
   EXPECT_NE(Draw(MakeStepKey(43, 7), DrawStream::kChannelDelay, ChannelEntity(1, 2)), first);

@@ -42,7 +42,8 @@ std::vector<Edge> Star(int leaves) {
 }
 
 // Eigenvalues of L (ascending) from the topology's shifted spectrum eig(I + L).
-std::vector<double> LaplacianSpectrum(const Topology& t, const std::vector<std::uint8_t>& alive = {}) {
+std::vector<double> LaplacianSpectrum(const Topology& t,
+                                      const std::vector<std::uint8_t>& alive = {}) {
   const Eigen::VectorXd ev = t.CalcShiftedLaplacianEigenvalues(alive);
   std::vector<double> out(ev.data(), ev.data() + ev.size());
   for (double& x : out) x -= 1.0;
@@ -59,7 +60,8 @@ void ExpectSpectrum(std::vector<double> want, const std::vector<double>& got) {
 TEST(TopologyTest, RingSpectrumIsTwoMinusTwoCos) {
   for (int n = 3; n <= 12; ++n) {
     std::vector<double> want;
-    for (int k = 0; k < n; ++k) want.push_back(2.0 - 2.0 * std::cos(2.0 * std::numbers::pi * k / n));
+    for (int k = 0; k < n; ++k)
+      want.push_back(2.0 - 2.0 * std::cos(2.0 * std::numbers::pi * k / n));
     ExpectSpectrum(want, LaplacianSpectrum(Topology(n, Ring(n))));
   }
 }
@@ -134,7 +136,7 @@ TEST(TopologyTest, ChannelIdsAreDistinctPerDirection) {
 
 TEST(TopologyTest, Lemma1BoundsLambdaMax) {
   std::vector<std::pair<int, std::vector<Edge>>> graphs = {
-      {4, Ring(4)},  {7, Ring(7)},   {6, Path(6)},
+      {4, Ring(4)},     {7, Ring(7)}, {6, Path(6)},
       {5, Complete(5)}, {6, Star(5)}, {6, {{0, 1}, {0, 2}, {0, 3}, {3, 4}, {4, 5}, {1, 2}}}};
   // A few seeded random graphs on 8 agents.
   for (int g = 0; g < 5; ++g) {

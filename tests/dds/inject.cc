@@ -22,12 +22,11 @@ namespace msg = skein::msg;
 int main(int argc, char** argv) {
   try {
     auto options = cli::CommonDdsOptions();
-    options.insert(options.end(),
-                   {{"kind", "spoofed | nan | future | unknown | all", true, "all"},
-                    {"name", "participant name to use", true, "skein_inject"},
-                    {"claim", "agent id the samples claim to be", true, "2"},
-                    {"duration", "seconds to keep publishing", true, "10"},
-                    {"rate", "samples per second per kind", true, "20"}});
+    options.insert(options.end(), {{"kind", "spoofed | nan | future | unknown | all", true, "all"},
+                                   {"name", "participant name to use", true, "skein_inject"},
+                                   {"claim", "agent id the samples claim to be", true, "2"},
+                                   {"duration", "seconds to keep publishing", true, "10"},
+                                   {"rate", "samples per second per kind", true, "20"}});
     const cli::Args args(argc, argv, "skein_inject", "Publishes bad samples (test tool).", options);
     if (args.help_requested()) {
       std::cout << args.Usage();
@@ -48,7 +47,8 @@ int main(int argc, char** argv) {
     std::uint64_t sent = 0;
     while (!cli::StopRequested() && cli::NowMonotonicNs() < end) {
       auto make = [&](std::uint32_t id, std::int64_t s) {
-        msg::AgentState m = sdds::ToMsg(static_cast<int>(id) - 1, s, core::AgentState{{100, 100, 100}, {0, 0, 0}});
+        msg::AgentState m =
+            sdds::ToMsg(static_cast<int>(id) - 1, s, core::AgentState{{100, 100, 100}, {0, 0, 0}});
         m.source_time_ns(cli::NowRealtimeNs());
         return m;
       };

@@ -63,10 +63,18 @@ void JsonWriter::WriteEscaped(const std::string& value) {
   os_ << '"';
   for (const char c : value) {
     switch (c) {
-      case '"': os_ << "\\\""; break;
-      case '\\': os_ << "\\\\"; break;
-      case '\n': os_ << "\\n"; break;
-      case '\t': os_ << "\\t"; break;
+      case '"':
+        os_ << "\\\"";
+        break;
+      case '\\':
+        os_ << "\\\\";
+        break;
+      case '\n':
+        os_ << "\\n";
+        break;
+      case '\t':
+        os_ << "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char buf[8];

@@ -50,7 +50,8 @@ void SleepUntilMonotonic(std::int64_t deadline_ns) {
 
 void Log(const std::string& process, const std::string& message) {
   char prefix[64];
-  std::snprintf(prefix, sizeof prefix, "%9.3f ", static_cast<double>(NowMonotonicNs() - g_start_ns) * 1e-9);
+  std::snprintf(prefix, sizeof prefix, "%9.3f ",
+                static_cast<double>(NowMonotonicNs() - g_start_ns) * 1e-9);
   std::cerr << prefix << process << ": " << message << '\n';
 }
 

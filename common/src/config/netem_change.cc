@@ -18,7 +18,8 @@ NetemChange ParseNetemChange(const std::string& yaml_text, const std::string& so
     std::vector<core::Edge> edges;
     for (const Item& e : in.Elements(*v, "a link [i, j]")) {
       const auto ends = in.Elements(e, "an agent id");
-      if (ends.size() != 2) in.Fail(e, "expected a link [i, j], found " + internal::Describe(e.node));
+      if (ends.size() != 2)
+        in.Fail(e, "expected a link [i, j], found " + internal::Describe(e.node));
       const int a = in.Int(ends[0], 1), b = in.Int(ends[1], 1);
       if (a == b) in.Fail(e, "a link cannot join agent " + std::to_string(a) + " to itself");
       edges.push_back({a - 1, b - 1});

@@ -9,8 +9,8 @@ namespace {
 void CheckLaw(const DelaySpec& law, int tau_m, const std::string& what) {
   if (law.kind == DelaySpec::Kind::kFixed && (law.steps < 0 || law.steps > tau_m)) {
     throw std::invalid_argument("DelayModel: " + what + ": fixed delay " +
-                                std::to_string(law.steps) + " outside [0, tau_m = " +
-                                std::to_string(tau_m) + "]");
+                                std::to_string(law.steps) +
+                                " outside [0, tau_m = " + std::to_string(tau_m) + "]");
   }
 }
 
@@ -44,7 +44,8 @@ DelayModel::DelayModel(const DelayModelSpec& spec, const Topology& topology, int
       if ((ed.i == o.from && ed.j == o.to) || (ed.i == o.to && ed.j == o.from)) found = e;
     }
     const std::string name = std::to_string(o.from + 1) + "->" + std::to_string(o.to + 1);
-    if (found < 0) throw std::invalid_argument("DelayModel: channel " + name + " is not a base link");
+    if (found < 0)
+      throw std::invalid_argument("DelayModel: channel " + name + " is not a base link");
     CheckLaw(o.delay, tau_m, "channel " + name);
     channel_[Topology::ChannelId(found, o.from, o.to)] = o.delay;
   }

@@ -10,7 +10,8 @@ Formation::Formation(const FormationSpec& spec, int num_agents, double sigma_s)
       sigma_s_(sigma_s),
       radius_m_(spec.radius_m),
       omega_(2.0 * std::numbers::pi / spec.period_steps),
-      static_(spec.kind == FormationSpec::Kind::kLine || spec.kind == FormationSpec::Kind::kOffsets) {
+      static_(spec.kind == FormationSpec::Kind::kLine ||
+              spec.kind == FormationSpec::Kind::kOffsets) {
   fixed_.resize(num_agents);
   for (int i = 0; i < num_agents; ++i) {
     switch (kind_) {

@@ -14,9 +14,10 @@ DelayFreeVerdict CheckDelayFreeStability(const SwarmSpec& spec) {
   v.stable = report.jury_stable;
   if (v.stable) return v;
   std::ostringstream os;
-  os << "the largest mode spectral radius is " << report.mode_radius.rho_max << " >= 1 (at lambda = "
-     << report.mode_radius.lambda_at_max << "); the Jury region needs k1 > 0 and "
-     << report.jury_k2_interval.lo << " < k2 < " << report.jury_k2_interval.hi;
+  os << "the largest mode spectral radius is " << report.mode_radius.rho_max
+     << " >= 1 (at lambda = " << report.mode_radius.lambda_at_max
+     << "); the Jury region needs k1 > 0 and " << report.jury_k2_interval.lo << " < k2 < "
+     << report.jury_k2_interval.hi;
   if (report.suggestion) {
     os << "; a stable choice is k1 = " << report.suggestion->gains.k1
        << ", k2 = " << report.suggestion->gains.k2 << " (worst mode radius "

@@ -10,7 +10,8 @@ std::size_t SlotOf(std::int64_t step, std::size_t n) {
 
 }  // namespace
 
-StateHistory::StateHistory(int tau_m) : tau_m_(tau_m), slots_(static_cast<std::size_t>(tau_m) + 2) {}
+StateHistory::StateHistory(int tau_m)
+    : tau_m_(tau_m), slots_(static_cast<std::size_t>(tau_m) + 2) {}
 
 void StateHistory::Put(std::int64_t step, const AgentState& state) {
   Slot& s = slots_[SlotOf(step, slots_.size())];

@@ -22,7 +22,8 @@ bool LinkRelay::Has(int j, std::int64_t step) const {
 }
 
 void LinkRelay::Deliveries(std::int64_t t, const NetworkRealization& r,
-                           const std::vector<std::uint8_t>& live, std::vector<Delivery>* out) const {
+                           const std::vector<std::uint8_t>& live,
+                           std::vector<Delivery>* out) const {
   out->clear();
   for (int i = 0; i < topology_->num_agents(); ++i) {
     if (!live[i]) continue;

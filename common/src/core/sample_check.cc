@@ -6,14 +6,22 @@ namespace skein::core {
 
 std::string_view VerdictName(SampleVerdict v) {
   switch (v) {
-    case SampleVerdict::kAccepted: return "accepted";
-    case SampleVerdict::kNonFinite: return "non_finite";
-    case SampleVerdict::kOutOfRange: return "out_of_range";
-    case SampleVerdict::kUnknownId: return "unknown_id";
-    case SampleVerdict::kSpoofed: return "spoofed";
-    case SampleVerdict::kFuture: return "future";
-    case SampleVerdict::kStale: return "stale";
-    case SampleVerdict::kNotNeighbour: return "not_neighbour";
+    case SampleVerdict::kAccepted:
+      return "accepted";
+    case SampleVerdict::kNonFinite:
+      return "non_finite";
+    case SampleVerdict::kOutOfRange:
+      return "out_of_range";
+    case SampleVerdict::kUnknownId:
+      return "unknown_id";
+    case SampleVerdict::kSpoofed:
+      return "spoofed";
+    case SampleVerdict::kFuture:
+      return "future";
+    case SampleVerdict::kStale:
+      return "stale";
+    case SampleVerdict::kNotNeighbour:
+      return "not_neighbour";
   }
   return "?";
 }

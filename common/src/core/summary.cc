@@ -48,7 +48,8 @@ void SummaryBuilder::Add(std::int64_t step, std::span<const AgentState> states,
       tail_n_second_ += static_cast<std::int64_t>(states.size());
     }
   }
-  summary_.final_rms_error_m = std::sqrt(sum_sq / static_cast<double>(std::max<std::size_t>(1, states.size())));
+  summary_.final_rms_error_m =
+      std::sqrt(sum_sq / static_cast<double>(std::max<std::size_t>(1, states.size())));
   if (links_total > 0) links_sum_ += static_cast<double>(links_alive) / links_total;
 }
 

@@ -17,10 +17,12 @@ Topology::Topology(int num_agents, std::vector<Edge> edges)
   for (int e = 0; e < num_edges(); ++e) {
     const Edge& ed = edges_[e];
     if (ed.i < 0 || ed.j < 0 || ed.i >= num_agents_ || ed.j >= num_agents_) {
-      throw std::invalid_argument("Topology: edge " + std::to_string(e) + " names an agent outside [0, " +
-                                  std::to_string(num_agents_) + ")");
+      throw std::invalid_argument("Topology: edge " + std::to_string(e) +
+                                  " names an agent outside [0, " + std::to_string(num_agents_) +
+                                  ")");
     }
-    if (ed.i == ed.j) throw std::invalid_argument("Topology: self-loop at edge " + std::to_string(e));
+    if (ed.i == ed.j)
+      throw std::invalid_argument("Topology: self-loop at edge " + std::to_string(e));
     if (!seen.insert({std::min(ed.i, ed.j), std::max(ed.i, ed.j)}).second) {
       throw std::invalid_argument("Topology: duplicate edge " + std::to_string(e));
     }

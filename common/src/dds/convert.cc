@@ -36,20 +36,28 @@ namespace {
 
 msg::FormationKind ToMsg(core::FormationSpec::Kind k) {
   switch (k) {
-    case core::FormationSpec::Kind::kCirclePrinted: return msg::FORMATION_CIRCLE_PRINTED;
-    case core::FormationSpec::Kind::kCircleConsistent: return msg::FORMATION_CIRCLE_CONSISTENT;
-    case core::FormationSpec::Kind::kLine: return msg::FORMATION_LINE;
-    case core::FormationSpec::Kind::kOffsets: return msg::FORMATION_OFFSETS;
+    case core::FormationSpec::Kind::kCirclePrinted:
+      return msg::FORMATION_CIRCLE_PRINTED;
+    case core::FormationSpec::Kind::kCircleConsistent:
+      return msg::FORMATION_CIRCLE_CONSISTENT;
+    case core::FormationSpec::Kind::kLine:
+      return msg::FORMATION_LINE;
+    case core::FormationSpec::Kind::kOffsets:
+      return msg::FORMATION_OFFSETS;
   }
   return msg::FORMATION_CIRCLE_CONSISTENT;
 }
 
 core::FormationSpec::Kind FromMsg(msg::FormationKind k) {
   switch (k) {
-    case msg::FORMATION_CIRCLE_PRINTED: return core::FormationSpec::Kind::kCirclePrinted;
-    case msg::FORMATION_CIRCLE_CONSISTENT: return core::FormationSpec::Kind::kCircleConsistent;
-    case msg::FORMATION_LINE: return core::FormationSpec::Kind::kLine;
-    case msg::FORMATION_OFFSETS: return core::FormationSpec::Kind::kOffsets;
+    case msg::FORMATION_CIRCLE_PRINTED:
+      return core::FormationSpec::Kind::kCirclePrinted;
+    case msg::FORMATION_CIRCLE_CONSISTENT:
+      return core::FormationSpec::Kind::kCircleConsistent;
+    case msg::FORMATION_LINE:
+      return core::FormationSpec::Kind::kLine;
+    case msg::FORMATION_OFFSETS:
+      return core::FormationSpec::Kind::kOffsets;
   }
   throw std::invalid_argument("mission: unknown formation kind");
 }

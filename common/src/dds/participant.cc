@@ -4,10 +4,10 @@
 #include <mutex>
 #include <stdexcept>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "skeinTypeObject.h"
 
@@ -53,8 +53,8 @@ void RegisterTypesOnce() {
 
 fdds::DomainParticipantQos MakeQos(const config::DdsSettings& s, const std::string& name) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  if (!s.profiles_file.empty() &&
-      factory->load_XML_profiles_file(s.profiles_file) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+  if (!s.profiles_file.empty() && factory->load_XML_profiles_file(s.profiles_file) !=
+                                      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("cannot load Fast DDS XML profiles '" + s.profiles_file + "'");
   }
   // The default QoS includes any default profile from FASTRTPS_DEFAULT_PROFILES_FILE or the file

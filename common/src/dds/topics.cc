@@ -7,12 +7,18 @@ namespace {
 
 const config::TopicQos& Pick(const config::DdsSettings& s, TopicKind kind) {
   switch (kind) {
-    case TopicKind::kState: return s.state;
-    case TopicKind::kLinkSample: return s.link_sample;
-    case TopicKind::kLinkStatus: return s.link_status;
-    case TopicKind::kMission: return s.mission;
-    case TopicKind::kClock: return s.clock;
-    case TopicKind::kNetemConfig: return s.netem_config;
+    case TopicKind::kState:
+      return s.state;
+    case TopicKind::kLinkSample:
+      return s.link_sample;
+    case TopicKind::kLinkStatus:
+      return s.link_status;
+    case TopicKind::kMission:
+      return s.mission;
+    case TopicKind::kClock:
+      return s.clock;
+    case TopicKind::kNetemConfig:
+      return s.netem_config;
   }
   return s.state;
 }

@@ -13,11 +13,11 @@
 namespace skein::config {
 
 struct NetemChange {
-  std::optional<double> p;              ///< Bernoulli survival in [0, 1]
-  std::optional<double> t_m_s;          ///< delay bound [s] (samples older are dropped)
-  std::optional<int> tau_max_steps;     ///< uniform delays on {0..tau_max}
+  std::optional<double> p;                       ///< Bernoulli survival in [0, 1]
+  std::optional<double> t_m_s;                   ///< delay bound [s] (samples older are dropped)
+  std::optional<int> tau_max_steps;              ///< uniform delays on {0..tau_max}
   std::optional<std::vector<core::Edge>> links;  ///< replaces the base links (0-based)
-  std::int64_t apply_at_step = 0;       ///< the first step boundary it applies at
+  std::int64_t apply_at_step = 0;                ///< the first step boundary it applies at
 };
 
 /// Schema: `p: 0.5`, `t_m: 0.6`, `tau_max: 3`, `links: [[1,2],[2,3]]` (1-based ids),

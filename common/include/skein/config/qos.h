@@ -23,24 +23,29 @@ struct DdsSettings {
   enum class Transport { kShm, kUdp, kBoth, kXml };
   enum class Discovery { kSimple, kServer };
 
-  int domain_id = 0;                    ///< 0..232
+  int domain_id = 0;                      ///< 0..232
   Transport transport = Transport::kShm;  ///< kXml: take transports from the XML profile
   Discovery discovery = Discovery::kSimple;
   std::string server_address = "127.0.0.1";  ///< discovery server (kServer)
   int server_port = 11811;
-  int server_id = 0;                    ///< fast-discovery-server -i N
-  double lease_duration_s = 3.0;        ///< how soon a dead peer is unmatched
-  double deadline_factor = 3.0;         ///< DEADLINE = factor * sigma on state and link samples
+  int server_id = 0;              ///< fast-discovery-server -i N
+  double lease_duration_s = 3.0;  ///< how soon a dead peer is unmatched
+  double deadline_factor = 3.0;   ///< DEADLINE = factor * sigma on state and link samples
   /// LIFESPAN of state and link samples [s]; negative means "equal to the swarm's t_m".
   double lifespan_s = -1.0;
-  std::string profiles_file;            ///< optional Fast DDS XML; env FASTRTPS_DEFAULT_PROFILES_FILE also works
+  std::string
+      profiles_file;  ///< optional Fast DDS XML; env FASTRTPS_DEFAULT_PROFILES_FILE also works
 
   TopicQos state{TopicQos::Reliability::kReliable, TopicQos::Durability::kVolatile, false, 64};
-  TopicQos link_sample{TopicQos::Reliability::kReliable, TopicQos::Durability::kVolatile, false, 256};
-  TopicQos link_status{TopicQos::Reliability::kReliable, TopicQos::Durability::kVolatile, false, 64};
-  TopicQos mission{TopicQos::Reliability::kReliable, TopicQos::Durability::kTransientLocal, false, 1};
+  TopicQos link_sample{TopicQos::Reliability::kReliable, TopicQos::Durability::kVolatile, false,
+                       256};
+  TopicQos link_status{TopicQos::Reliability::kReliable, TopicQos::Durability::kVolatile, false,
+                       64};
+  TopicQos mission{TopicQos::Reliability::kReliable, TopicQos::Durability::kTransientLocal, false,
+                   1};
   TopicQos clock{TopicQos::Reliability::kReliable, TopicQos::Durability::kVolatile, false, 16};
-  TopicQos netem_config{TopicQos::Reliability::kReliable, TopicQos::Durability::kTransientLocal, false, 1};
+  TopicQos netem_config{TopicQos::Reliability::kReliable, TopicQos::Durability::kTransientLocal,
+                        false, 1};
 };
 
 /// Reads config/qos.yaml-style files. Errors are ConfigError (skein/config/load.h) naming the file,

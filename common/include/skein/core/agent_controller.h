@@ -27,8 +27,8 @@ struct NeighbourSample {
 
 /// The outcome of one control step of agent i.
 struct AgentStepResult {
-  Vec3 input{};          ///< u_i(t)
-  AgentState next;       ///< xi_i(t+1)
+  Vec3 input{};            ///< u_i(t)
+  AgentState next;         ///< xi_i(t+1)
   int internal_delay = 0;  ///< tau_ii(t) used
   int neighbours_used = 0;
 };

@@ -39,8 +39,8 @@ inline Vec3 CalcErrorTerm(const Gains& k, const ControlSample& s) {
 /// @f[ u_i(t) = -K(\xi_i(t-\tau_{ii}) - r_i) + \kappa \Delta r_{iv}(t)
 ///      + K \sum_j w_{ij}(t)\,[(\xi_j(t-\tau_{ji}) - r_j) - (\xi_i(t-\tau_{ii}) - r_i)] @f]
 /// `self` is agent i's own sample taken tau_ii steps late; `neighbours` holds one sample per alive
-/// link (w_ij = 1) in ascending j, each tau_ji steps late. The degree term (1 + d_i) s_i goes with the
-/// internal delay, as NOTES.md reads Eq. 12. `feedforward` is kappa * Delta r_iv(t) [m/s^2].
+/// link (w_ij = 1) in ascending j, each tau_ji steps late. The degree term (1 + d_i) s_i goes with
+/// the internal delay, as NOTES.md reads Eq. 12. `feedforward` is kappa * Delta r_iv(t) [m/s^2].
 /// The consensus term compares errors xi - f - h; for agents that share h (the paper's use of
 /// Eq. 21) this equals the printed (xi - f) difference.
 /// @returns u_i(t) [m/s^2] per axis. Summation order is fixed (ascending j) so that every process

@@ -23,7 +23,9 @@ class DelayModel {
   int tau_m() const { return tau_m_; }
 
   /// tau_ii(t) for agent i.
-  int InternalDelay(StepKey key, int i) const { return Sample(internal_[i], key, internal_hash_[i]); }
+  int InternalDelay(StepKey key, int i) const {
+    return Sample(internal_[i], key, internal_hash_[i]);
+  }
   /// tau_ji(t) for the directed channel `channel` (Topology::ChannelId) from -> to.
   int ChannelDelay(StepKey key, int channel, int from, int to) const {
     (void)from;
@@ -45,8 +47,8 @@ class DelayModel {
   }
 
   int tau_m_;
-  std::vector<DelaySpec> internal_;  // per agent
-  std::vector<DelaySpec> channel_;   // per directed channel id
+  std::vector<DelaySpec> internal_;           // per agent
+  std::vector<DelaySpec> channel_;            // per directed channel id
   std::vector<std::uint64_t> internal_hash_;  // EntityHash(kInternalDelay, i)
   std::vector<std::uint64_t> channel_hash_;   // EntityHash(kChannelDelay, ChannelEntity(from, to))
 };

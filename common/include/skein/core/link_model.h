@@ -32,7 +32,7 @@ class LinkModel {
 
  private:
   LinkModelSpec spec_;
-  std::vector<std::uint64_t> entity_;  // LinkEntity per edge
+  std::vector<std::uint64_t> entity_;         // LinkEntity per edge
   std::vector<std::uint64_t> survival_hash_;  // EntityHash(kLinkSurvival, entity_[e])
   std::uint64_t seed_;
   std::vector<std::uint8_t> bad_;  // Gilbert–Elliott: 1 if the link is in the bad state

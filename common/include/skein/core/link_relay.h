@@ -40,8 +40,8 @@ class LinkRelay {
 
   /// The deliveries of step t, in ascending (dst, src). `live[j]` false drops every link of j.
   /// A sample that is missing (never received, or older than tau_m) is not delivered.
-  void Deliveries(std::int64_t t, const NetworkRealization& r, const std::vector<std::uint8_t>& live,
-                  std::vector<Delivery>* out) const;
+  void Deliveries(std::int64_t t, const NetworkRealization& r,
+                  const std::vector<std::uint8_t>& live, std::vector<Delivery>* out) const;
 
  private:
   const Topology* topology_;

@@ -56,9 +56,7 @@ constexpr std::uint64_t DrawHashed(StepKey key, std::uint64_t entity_hash) {
 }
 
 /// Uniform on [0, 1) with 53 random bits.
-constexpr double ToUnit(std::uint64_t draw) {
-  return static_cast<double>(draw >> 11) * 0x1.0p-53;
-}
+constexpr double ToUnit(std::uint64_t draw) { return static_cast<double>(draw >> 11) * 0x1.0p-53; }
 
 /// Uniform on {0, ..., n-1}, n >= 1.
 constexpr int ToIndex(std::uint64_t draw, int n) {

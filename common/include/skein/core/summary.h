@@ -18,11 +18,11 @@ struct SimulationSummary {
   std::int64_t tail_start_step = 0;  ///< first step of the last 20% window
   double rms_error_tail_m = 0.0;     ///< sqrt(mean over tail steps and agents of |e|^2)
   double max_error_tail_m = 0.0;
-  double max_error_m = 0.0;          ///< over the whole run
-  double final_rms_error_m = 0.0;    ///< RMS over agents at the last recorded step
+  double max_error_m = 0.0;        ///< over the whole run
+  double final_rms_error_m = 0.0;  ///< RMS over agents at the last recorded step
   /// log(RMS of second half of the tail / RMS of first half) per step; > 0 means growing.
   double tail_growth_per_step = 0.0;
-  bool diverged = false;             ///< non-finite state or |e| above the threshold
+  bool diverged = false;  ///< non-finite state or |e| above the threshold
   std::int64_t divergence_step = -1;
   double links_alive_fraction = 0.0;  ///< mean fraction of base links alive per step
 };

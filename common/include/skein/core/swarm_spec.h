@@ -73,11 +73,11 @@ struct FormationSpec {
     kOffsets,           ///< explicit static offsets per agent
   };
   Kind kind = Kind::kCircleConsistent;
-  double radius_m = 1.0;      ///< circle radius (paper: 5 sigma = 1 m)
-  int period_steps = 48;      ///< steps per revolution (paper: omega = pi/24 per step)
-  double spacing_m = 1.0;     ///< line spacing
+  double radius_m = 1.0;       ///< circle radius (paper: 5 sigma = 1 m)
+  int period_steps = 48;       ///< steps per revolution (paper: omega = pi/24 per step)
+  double spacing_m = 1.0;      ///< line spacing
   Vec3 direction = {1, 0, 0};  ///< line direction (normalised on load)
-  std::vector<Vec3> offsets;  ///< kOffsets: one per agent [m]
+  std::vector<Vec3> offsets;   ///< kOffsets: one per agent [m]
 };
 
 /// A deployment trajectory h_i(t) (paper Section III-C, Eq. 21): a straight line from `start` at a

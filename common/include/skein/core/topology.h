@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// The base communication graph: adjacency, degrees, the Laplacian L = D - W, the Lemma 1 bound on
-/// lambda_max(L), and the eigenvalues of I + L that drive every error mode (paper Section II, III-A).
+/// lambda_max(L), and the eigenvalues of I + L that drive every error mode (paper Section II,
+/// III-A).
 
 #include <cstdint>
 #include <vector>
@@ -12,8 +13,8 @@
 
 namespace skein::core {
 
-/// An undirected graph on N agents stored as sorted adjacency lists (CSR), with a stable edge id per
-/// undirected link (the index in the edge list it was built from) and per directed channel.
+/// An undirected graph on N agents stored as sorted adjacency lists (CSR), with a stable edge id
+/// per undirected link (the index in the edge list it was built from) and per directed channel.
 class Topology {
  public:
   /// @throws std::invalid_argument on self-loops, duplicate edges or indices outside [0, N).
@@ -23,7 +24,8 @@ class Topology {
   const std::vector<Edge>& edges() const { return edges_; }
   int num_edges() const { return static_cast<int>(edges_.size()); }
 
-  /// Neighbours of agent i, ascending; the k-th neighbour uses undirected edge neighbour_edge(i)[k].
+  /// Neighbours of agent i, ascending; the k-th neighbour uses undirected edge
+  /// neighbour_edge(i)[k].
   const int* neighbours_begin(int i) const { return adj_.data() + offset_[i]; }
   const int* neighbours_end(int i) const { return adj_.data() + offset_[i + 1]; }
   const int* neighbour_edges_begin(int i) const { return adj_edge_.data() + offset_[i]; }
@@ -38,7 +40,8 @@ class Topology {
   /// Laplacian L = D - W of the alive subgraph.
   Eigen::MatrixXd CalcLaplacian(const std::vector<std::uint8_t>& alive = {}) const;
   /// Eigenvalues of I + L, ascending (all >= 1 for an undirected graph).
-  Eigen::VectorXd CalcShiftedLaplacianEigenvalues(const std::vector<std::uint8_t>& alive = {}) const;
+  Eigen::VectorXd CalcShiftedLaplacianEigenvalues(
+      const std::vector<std::uint8_t>& alive = {}) const;
   /// Lemma 1 (Anderson–Morley): lambda_max(L) <= max over i with d_i > 0 of d_i + m_i, where m_i is
   /// the mean degree of i's neighbours. 0 for a graph without edges.
   double CalcLemma1Bound() const;

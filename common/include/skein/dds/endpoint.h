@@ -30,8 +30,8 @@ class Writer {
   Writer(Participant& p, const std::string& topic, const eprosima::fastdds::dds::DataWriterQos& qos)
       : participant_(p) {
     auto* t = p.GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new PubSub()));
-    writer_ = p.publisher()->create_datawriter(t, qos, &listener_,
-                                               eprosima::fastdds::dds::StatusMask::publication_matched());
+    writer_ = p.publisher()->create_datawriter(
+        t, qos, &listener_, eprosima::fastdds::dds::StatusMask::publication_matched());
     if (writer_ == nullptr) throw std::runtime_error("cannot create DDS writer on " + topic);
   }
   ~Writer() { participant_.publisher()->delete_datawriter(writer_); }
@@ -45,8 +45,9 @@ class Writer {
 
  private:
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
-    void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
-                                const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+    void on_publication_matched(
+        eprosima::fastdds::dds::DataWriter*,
+        const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
       matched.store(s.current_count);
     }
     std::atomic<int> matched{0};
@@ -61,7 +62,7 @@ template <class T>
 struct Received {
   T data;
   std::string writer;
-  std::int64_t source_timestamp_ns = 0;   ///< DDS source timestamp
+  std::int64_t source_timestamp_ns = 0;  ///< DDS source timestamp
   std::int64_t reception_timestamp_ns = 0;
 };
 
@@ -80,11 +81,13 @@ class Reader {
       std::string name = topic + "/filtered";
       for (const auto& s : params) name += "_" + s;
       filtered_ = p.get()->create_contentfilteredtopic(name, t, filter, params);
-      if (filtered_ == nullptr) throw std::runtime_error("cannot create filter '" + filter + "' on " + topic);
+      if (filtered_ == nullptr)
+        throw std::runtime_error("cannot create filter '" + filter + "' on " + topic);
       desc = filtered_;
     }
     fdds::StatusMask mask = fdds::StatusMask::data_available();
-    mask << fdds::StatusMask::requested_deadline_missed() << fdds::StatusMask::subscription_matched();
+    mask << fdds::StatusMask::requested_deadline_missed()
+         << fdds::StatusMask::subscription_matched();
     reader_ = p.subscriber()->create_datareader(desc, qos, &listener_, mask);
     if (reader_ == nullptr) throw std::runtime_error("cannot create DDS reader on " + topic);
   }
@@ -122,8 +125,9 @@ class Reader {
         const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
       owner->deadline_misses_.fetch_add(1);
     }
-    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
-                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    void on_subscription_matched(
+        eprosima::fastdds::dds::DataReader*,
+        const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
       owner->matched_.store(s.current_count);
     }
     Reader* owner;
@@ -135,7 +139,8 @@ class Reader {
     try {
       T sample;
       fdds::SampleInfo info;
-      while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      while (reader->take_next_sample(&sample, &info) ==
+             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         Received<T> r{sample, participant_.WriterName(info), info.source_timestamp.to_ns(),
                       info.reception_timestamp.to_ns()};
