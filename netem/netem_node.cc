@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -116,7 +117,15 @@ class NetemNode {
   // Validates and stores incoming states. Returns the (agent, step) pairs newly stored.
   std::vector<std::pair<int, std::int64_t>> Absorb(std::int64_t newest_allowed) {
     std::vector<std::pair<int, std::int64_t>> fresh;
-    for (const auto& r : state_in_.Take()) {
+    auto taken = state_in_.Take();
+    if (opt_.realtime && mission_.start_time_ns() > 0) {
+      // Realtime: the bound is the clock step after the take (+2, as in RunRealtime), so a stall
+      // between the caller's clock read and the take cannot make a fresh state look "future".
+      const auto period = static_cast<std::int64_t>(std::llround(spec_.sigma_s * kNsPerS));
+      newest_allowed =
+          std::max(newest_allowed, (cli::NowRealtimeNs() - mission_.start_time_ns()) / period + 2);
+    }
+    for (const auto& r : taken) {
       const int id = static_cast<int>(r.data.id());
       const int writer_id = r.writer == dds::AgentParticipantName(id) ? id : -1;
       const core::AgentState s = dds::FromMsg(r.data);
@@ -128,7 +137,11 @@ class NetemNode {
       if (relay_->Has(id - 1, step)) continue;  // duplicate
       relay_->Put(id - 1, step, s);
       source_time_[{id - 1, step}] = r.data.source_time_ns();
-      if (source_time_.size() > 4096) source_time_.erase(source_time_.begin());
+      // Keep this agent's last kRelayHistorySteps steps, as the relay does. (Evicting the smallest
+      // (agent, step) key once 4096 entries were stored evicted agent 1's fresh entries.)
+      source_time_.erase(
+          source_time_.lower_bound({id - 1, std::numeric_limits<std::int64_t>::min()}),
+          source_time_.lower_bound({id - 1, step - kRelayHistorySteps}));
       fresh.emplace_back(id - 1, step);
     }
     return fresh;

@@ -169,8 +169,8 @@ void PrintText(const Report& r, const Topology& topology) {
             << ", sigma = " << s.sigma_s << " s, K = [" << s.gains.k1 << ", " << s.gains.k2
             << "], tau_m(config) = " << s.tau_m() << "\n\n";
   std::cout << "Delay-free (Section III-A)\n"
-            << "  lambda_max(L) = " << Fixed(df.lambda_max_laplacian) << ", Lemma 1 bound = "
-            << Fixed(df.lemma1_bound) << "\n"
+            << "  lambda_max(L) = " << Fixed(df.lambda_max_laplacian)
+            << ", Lemma 1 bound = " << Fixed(df.lemma1_bound) << "\n"
             << "  Theorem 1 as printed (s k1 < k2 < 4 k1 / (lambda_bar + 1)): "
             << (df.theorem1_printed_holds ? "holds" : "FAILS") << "\n"
             << "  corrected (s k1 < k2, k2^2 < 4 k1 / lambda for every lambda): "
@@ -178,8 +178,8 @@ void PrintText(const Report& r, const Topology& topology) {
             << "  Jury region (k1 > 0, " << Fixed(df.jury_k2_interval.lo) << " < k2 < "
             << Fixed(df.jury_k2_interval.hi) << "): " << (df.jury_stable ? "stable" : "UNSTABLE")
             << "\n"
-            << "  max mode spectral radius = " << Fixed(df.mode_radius.rho_max) << " at lambda = "
-            << Fixed(df.mode_radius.lambda_at_max) << " ("
+            << "  max mode spectral radius = " << Fixed(df.mode_radius.rho_max)
+            << " at lambda = " << Fixed(df.mode_radius.lambda_at_max) << " ("
             << skein::core::ModeSetMethodName(df.modes.method) << ", " << df.modes.lambdas.size()
             << " lambdas)\n";
   if (df.suggestion) {
@@ -189,7 +189,8 @@ void PrintText(const Report& r, const Topology& topology) {
   } else if (!df.jury_stable) {
     std::cout << "  no stable gain found\n";
   }
-  std::cout << "\nWorst-case constant delays, every link alive (rho(Phi) < 1 for every assignment)\n";
+  std::cout
+      << "\nWorst-case constant delays, every link alive (rho(Phi) < 1 for every assignment)\n";
   for (const auto& m : r.margins) {
     std::cout << "  " << std::left << std::setw(9) << skein::core::DelayClassName(m.delay_class)
               << std::right << " margin " << (m.cap_hit ? ">= " : "") << m.margin << " steps ("
@@ -209,14 +210,14 @@ void PrintText(const Report& r, const Topology& topology) {
     }
     std::cout << "\n";
   }
-  std::cout << "\nMean-square stability, rho(T) of Q -> E[Phi Q Phi^T] (exact, delays "
+  std::cout << "\nMean-square stability, rho(T) of Q -> E[Phi Q Phi^T] (dense = exact, delays "
             << skein::core::ScanDelayLawsName(r.mean_square.laws) << " on {0..tau_m}, links "
             << r.mean_square.link_method << ")\n";
   for (const auto& m : r.mean_square.per_tau) {
     if (!m.available) continue;
     std::cout << "  tau_m = " << std::setw(2) << m.tau_m << ": rho(T) = " << Fixed(m.radius, 6)
-              << "  (" << m.method << ", dim " << m.dimension << (m.converged ? "" : ", NOT converged")
-              << ")\n";
+              << "  (" << m.method << ", dim " << m.dimension
+              << (m.converged ? "" : ", NOT converged") << ")\n";
   }
   std::cout << "  mean-square margin: " << (r.mean_square.cap_hit ? ">= " : "")
             << r.mean_square.margin << "\n";
@@ -227,7 +228,8 @@ void PrintText(const Report& r, const Topology& topology) {
                 << Fixed(l.exponent, 6) << std::noshowpos << " +- " << Fixed(l.ci95, 6) << "  ("
                 << l.runs << " runs x " << l.steps << " steps)\n";
     }
-    std::cout << "\nAlgorithm 1 as printed (RANDOM: " << r.algorithm1.runs << " runs)\n  histogram:";
+    std::cout << "\nAlgorithm 1 as printed (RANDOM: " << r.algorithm1.runs
+              << " runs)\n  histogram:";
     for (const auto& [tau, count] : r.algorithm1.histogram) std::cout << " " << tau << ":" << count;
     std::cout << "\n  " << r.algorithm1.note << "\n";
   } else {
@@ -417,8 +419,8 @@ int PositiveInt(const skein::cli::Args& args, const std::string& name, long long
                 long long min_value) {
   const long long v = args.GetInt(name, fallback);
   if (v < min_value || v > 1000000000LL) {
-    throw skein::cli::UsageError("option '--" + name + "' must be an integer >= " +
-                                 std::to_string(min_value));
+    throw skein::cli::UsageError("option '--" + name +
+                                 "' must be an integer >= " + std::to_string(min_value));
   }
   return static_cast<int>(v);
 }
@@ -434,6 +436,8 @@ int Run(int argc, char** argv) {
       {"mean-square-cap", "largest tau_m for the mean-square and Lyapunov scans", true, "12"},
       {"exhaustive-budget", "canonical constant-delay assignments per tau before sampling", true,
        "1e5"},
+      {"mean-square-dense-limit",
+       "largest symmetry-reduced operator solved densely (exactly); Arnoldi beyond", true, "700"},
       {"keep-fixed-delays", "keep fixed delay laws in the tau_m scans (default: all uniform)",
        false, ""},
       {"seed", "seed of the Monte Carlo and sampled parts", true, "the config's seed"},
@@ -456,6 +460,7 @@ int Run(int argc, char** argv) {
   const int alg1_runs = PositiveInt(args, "algorithm1-runs", 100, 0);
   const int tau_cap = PositiveInt(args, "tau-cap", 8, 0);
   const int ms_cap = PositiveInt(args, "mean-square-cap", 12, 0);
+  const int dense_limit = PositiveInt(args, "mean-square-dense-limit", 700, 0);
   const double budget = args.GetDouble("exhaustive-budget", 1e5);
   if (!(budget >= 0.0)) throw skein::cli::UsageError("option '--exhaustive-budget' must be >= 0");
   const auto laws = args.Has("keep-fixed-delays") ? skein::core::ScanDelayLaws::kKeepFixed
@@ -477,12 +482,13 @@ int Run(int argc, char** argv) {
   r.margin_options.progress = Progress;
   for (const DelayClass c : kClasses) {
     r.margins.push_back(skein::core::CalcConstantDelayMargin(topology, r.spec.gains, r.spec.sigma_s,
-                                                            c, r.margin_options));
+                                                             c, r.margin_options));
   }
   r.timings.push_back({"constant_delay_margin", lap.Lap()});
 
   skein::core::MeanSquareOptions ms;
   ms.tau_cap = ms_cap;
+  ms.dense_limit = dense_limit;
   ms.laws = laws;
   ms.progress = Progress;
   r.mean_square = skein::core::ScanMeanSquare(r.spec, topology, ms);

@@ -118,6 +118,14 @@ const char* TransportName(config::DdsSettings::Transport t) {
   return "?";
 }
 
+// The 1-, 5- and 15-minute load averages (the bench shares the host with other work).
+std::string LoadAverage() {
+  std::ifstream f("/proc/loadavg");
+  std::string a, b, c;
+  f >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
 std::string SelfPath() {
   std::error_code ec;
   const fs::path p = fs::read_symlink("/proc/self/exe", ec);
@@ -379,6 +387,8 @@ struct BenchOptions {
   std::int64_t warmup = 50;
   double lead_s = 2.0;
   fs::path dir;
+  std::string load_before;
+  std::string load_after;
 };
 
 std::string ReadFile(const fs::path& p) {
@@ -550,11 +560,13 @@ double Ratio(const CaseResult& relay, const CaseResult& raw) {
 }
 
 void PrintTable(const BenchOptions& o, const std::vector<CaseResult>& cases) {
-  std::cout << "skein_hop_bench: AgentState at " << o.rate_hz << " Hz, " << o.samples
-            << " samples per case (+" << o.warmup << " warm-up), transport "
-            << TransportName(o.settings.transport) << ", QoS " << o.qos_path << "\n"
-            << "latency = reception timestamp - source_time_ns - imposed delay_s [us]\n\n";
-  std::cout << std::left << std::setw(10) << "case" << std::setw(48) << "path" << std::right
+  std::cout
+      << "skein_hop_bench: AgentState at " << o.rate_hz << " Hz, " << o.samples
+      << " samples per case (+" << o.warmup << " warm-up), transport "
+      << TransportName(o.settings.transport) << ", QoS " << o.qos_path << "\n"
+      << "latency = reception timestamp - source_time_ns - imposed delay_s [us]; load average "
+      << o.load_before << " before, " << o.load_after << " after\n\n";
+  std::cout << std::left << std::setw(10) << "case" << std::setw(54) << "path" << std::right
             << std::setw(9) << "received" << std::setw(10) << "p50" << std::setw(10) << "p99"
             << std::setw(10) << "max" << std::setw(14) << "p50 at take"
             << "\n";
@@ -562,7 +574,7 @@ void PrintTable(const BenchOptions& o, const std::vector<CaseResult>& cases) {
   for (const CaseResult& c : cases) {
     std::ostringstream recv;
     recv << c.received << "/" << c.expected;
-    std::cout << std::left << std::setw(10) << c.name << std::setw(48) << c.description
+    std::cout << std::left << std::setw(10) << c.name << std::setw(54) << c.description
               << std::right << std::setw(9) << recv.str() << std::setw(10) << c.latency_us.p50
               << std::setw(10) << c.latency_us.p99 << std::setw(10) << c.latency_us.max
               << std::setw(14) << c.latency_at_take_us.p50 << "\n";
@@ -615,6 +627,10 @@ void WriteJson(const std::string& path, const BenchOptions& o,
   w.String(TransportName(o.settings.transport));
   w.Key("domain");
   w.Integer(o.settings.domain_id);
+  w.Key("loadavg_before");
+  w.String(o.load_before);
+  w.Key("loadavg_after");
+  w.String(o.load_after);
   w.Key("latency_definition");
   w.String("reception_timestamp - source_time_ns - imposed delay_s, microseconds");
   w.Key("cases");
@@ -692,6 +708,7 @@ int RunOrchestrator(const cli::Args& args, const config::DdsSettings& settings) 
   o.dir = tmpl;
   cli::Log(kName, "temp dir " + o.dir.string());
 
+  o.load_before = LoadAverage();
   std::vector<CaseResult> cases;
   {
     // The stand-in ground station, alive through all cases (see the file comment).
@@ -704,6 +721,7 @@ int RunOrchestrator(const cli::Args& args, const config::DdsSettings& settings) 
     std::cerr << "skein_hop_bench: interrupted; temp files kept in " << o.dir << '\n';
     return 130;
   }
+  o.load_after = LoadAverage();
   PrintTable(o, cases);
   if (const auto json = args.Get("json")) WriteJson(*json, o, cases);
   bool ok = true;

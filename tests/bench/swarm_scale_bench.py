@@ -224,6 +224,7 @@ class Run:
     def __init__(self):
         self.popens = []  # (name, Popen, log file)
         self.files = []
+        self.sigkilled = []
 
     def start(self, name, argv, log_path, stdout_path=None):
         logf = open(log_path, "w", encoding="utf-8")
@@ -274,6 +275,8 @@ class Run:
                 time.sleep(0.05)
         for pid in targets:
             if alive(pid):
+                # A process killed inside Fast DDS may leave an SHM port lock held (see README).
+                self.sigkilled.append(role_of(pid) or str(pid))
                 try:
                     os.kill(pid, signal.SIGKILL)
                 except ProcessLookupError:
@@ -399,7 +402,18 @@ def run_config(args, n, rate_hz, index, work):
             time.sleep(0.05)
     finally:
         run.stop()
+    if run.sigkilled:
+        result["errors"].append(f"needed SIGKILL: {', '.join(run.sigkilled[:10])}")
     result["wall_s"] = time.monotonic() - t_begin
+    if launcher == "own":
+        with open(os.path.join(logs, "ground.log"), encoding="utf-8") as f:
+            m = re.search(r"published to (\d+) readers after ([\d.]+) s", f.read())
+        if m:
+            result["mission_readers_matched"] = int(m.group(1))
+            result["discovery_s"] = float(m.group(2))
+            if int(m.group(1)) == 0:
+                result["errors"].append(f"no participant discovered on domain {domain} within {args.startup_s:g} s "
+                                        "(a stale Fast DDS SHM port lock? try another --domain)")
     if launcher == "launch":
         start_ns = mission_start_from_recording(os.path.join(out, "recording.sqlite"))
         summary = read_json(os.path.join(out, "summary.json"))
@@ -488,6 +502,9 @@ def print_config(r):
           f"wall {r.get('wall_s', 0):.0f} s ==")
     print(f"gains: {r.get('gain_check', '-')}; load average before/after: "
           f"{' '.join(r.get('loadavg_before', []))} / {' '.join(r.get('loadavg_after', []))}")
+    if "discovery_s" in r:
+        print(f"discovery: {r['mission_readers_matched']}/{r['num_agents'] + 1} mission readers matched after "
+              f"{r['discovery_s']:.1f} s (mission published then, start {START_DELAY_S:g} s later)")
     a = r.get("agents")
     if a:
         print(f"deadline misses: {a['late_ticks']} of {a['ticks']} ticks = {a['deadline_miss_pct']:.3f} %"

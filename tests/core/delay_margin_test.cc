@@ -13,9 +13,9 @@
 
 #include <gtest/gtest.h>
 
+#include "paper_spec.h"
 #include "skein/core/error_system.h"
 #include "skein/core/random.h"
-#include "paper_spec.h"
 
 namespace skein::core {
 namespace {
@@ -90,7 +90,8 @@ TEST(DelayMarginTest, SingleAgentInternalMarginMatchesPolynomialScan) {
   const Topology alone(1, {});
   for (const Gains g : {Gains{0.08, 0.13}, Gains{0.5, 0.4}, Gains{0.3, 0.25}}) {
     int want = -1;
-    for (int tau = 0; tau <= 12 && RootRadius(SingleAgentPoly(g, 0.2, tau)) < 1.0; ++tau) want = tau;
+    for (int tau = 0; tau <= 12 && RootRadius(SingleAgentPoly(g, 0.2, tau)) < 1.0; ++tau)
+      want = tau;
     DelayMarginOptions o;
     o.tau_cap = 12;
     const DelayMarginResult r = CalcConstantDelayMargin(alone, g, 0.2, DelayClass::kInternal, o);
@@ -137,11 +138,12 @@ TEST(DelayMarginTest, CharPolyRootsAreCompanionEigenvalues) {
     const Eigen::MatrixXd f = CalcReducedCompanionMatrix(ring, spec.gains, spec.sigma_s, d);
     ASSERT_EQ(c.size(), f.rows() + 1);
     // p(z) = det(z I - F) at a few test points, relative to |p|.
-    for (const std::complex<double> z : {std::complex<double>(0.3, 0.8), {1.1, -0.2}, {-0.9, 0.1}}) {
+    for (const std::complex<double> z :
+         {std::complex<double>(0.3, 0.8), {1.1, -0.2}, {-0.9, 0.1}}) {
       std::complex<double> p = 0.0, zk = 1.0;
       for (Eigen::Index m = 0; m < c.size(); ++m, zk *= z) p += c[m] * zk;
-      const Eigen::MatrixXcd a = z * Eigen::MatrixXcd::Identity(f.rows(), f.cols()) -
-                                 f.cast<std::complex<double>>();
+      const Eigen::MatrixXcd a =
+          z * Eigen::MatrixXcd::Identity(f.rows(), f.cols()) - f.cast<std::complex<double>>();
       const std::complex<double> det = a.determinant();
       EXPECT_LT(std::abs(p - det), 1e-8 * std::max(1.0, std::abs(det)));
     }
@@ -182,11 +184,11 @@ TEST(DelayMarginTest, AutomorphismGroupOrders) {
   auto order = [](int n, std::vector<Edge> e) {
     return CalcGraphAutomorphisms(Topology(n, std::move(e))).size();
   };
-  EXPECT_EQ(order(4, {{0, 1}, {1, 2}, {2, 3}, {3, 0}}), 8u);                  // dihedral D4
-  EXPECT_EQ(order(5, {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 0}}), 10u);         // D5
+  EXPECT_EQ(order(4, {{0, 1}, {1, 2}, {2, 3}, {3, 0}}), 8u);                   // dihedral D4
+  EXPECT_EQ(order(5, {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 0}}), 10u);          // D5
   EXPECT_EQ(order(4, {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}), 24u);  // S4
-  EXPECT_EQ(order(4, {{0, 1}, {1, 2}, {2, 3}}), 2u);                          // path
-  EXPECT_EQ(order(4, {{0, 1}, {0, 2}, {0, 3}}), 6u);                          // star
+  EXPECT_EQ(order(4, {{0, 1}, {1, 2}, {2, 3}}), 2u);                           // path
+  EXPECT_EQ(order(4, {{0, 1}, {0, 2}, {0, 3}}), 6u);                           // star
   std::vector<Edge> ring64;
   for (int i = 0; i < 64; ++i) ring64.push_back({i, (i + 1) % 64});
   EXPECT_EQ(order(64, ring64), 128u);  // D64
@@ -212,7 +214,8 @@ TEST(DelayMarginTest, AutomorphismGroupOrders) {
       for (const Edge& e : edges) {
         bool found = false;
         for (const Edge& f : edges) {
-          found = found || (f.i == perm[e.i] && f.j == perm[e.j]) || (f.j == perm[e.i] && f.i == perm[e.j]);
+          found = found || (f.i == perm[e.i] && f.j == perm[e.j]) ||
+                  (f.j == perm[e.i] && f.i == perm[e.j]);
         }
         ok = ok && found;
       }
@@ -284,8 +287,8 @@ TEST(DelayMarginTest, PaperInternalMarginMatchesBruteForce) {
   const int want = BruteForceMargin(ring, spec.gains, spec.sigma_s, 5, true, false, &worst);
   DelayMarginOptions o;
   o.tau_cap = 5;
-  const DelayMarginResult r = CalcConstantDelayMargin(ring, spec.gains, spec.sigma_s,
-                                                      DelayClass::kInternal, o);
+  const DelayMarginResult r =
+      CalcConstantDelayMargin(ring, spec.gains, spec.sigma_s, DelayClass::kInternal, o);
   EXPECT_EQ(r.margin, want);
   EXPECT_EQ(r.margin, 2);  // the paper's "tau_m = 2"
   EXPECT_FALSE(r.cap_hit);
@@ -304,8 +307,8 @@ TEST(DelayMarginTest, PaperChannelMarginMatchesBruteForceAtSmallTau) {
   const int want = BruteForceMargin(ring, spec.gains, spec.sigma_s, 2, false, true, &worst);
   DelayMarginOptions o;
   o.tau_cap = 2;
-  const DelayMarginResult r = CalcConstantDelayMargin(ring, spec.gains, spec.sigma_s,
-                                                      DelayClass::kChannel, o);
+  const DelayMarginResult r =
+      CalcConstantDelayMargin(ring, spec.gains, spec.sigma_s, DelayClass::kChannel, o);
   EXPECT_EQ(r.margin, want);
   EXPECT_TRUE(r.cap_hit);
   EXPECT_TRUE(r.proven);
@@ -319,8 +322,8 @@ TEST(DelayMarginTest, BothMarginMatchesBruteForceOnASmallGraph) {
   const Topology path(3, {{0, 1}, {1, 2}});
   const Gains g{0.6, 0.5};
   for (const auto& [internal, channel, cls] :
-       {std::tuple{true, false, DelayClass::kInternal}, std::tuple{false, true, DelayClass::kChannel},
-        std::tuple{true, true, DelayClass::kBoth}}) {
+       {std::tuple{true, false, DelayClass::kInternal},
+        std::tuple{false, true, DelayClass::kChannel}, std::tuple{true, true, DelayClass::kBoth}}) {
     double worst = 0.0;
     const int want = BruteForceMargin(path, g, 0.2, 3, internal, channel, &worst);
     DelayMarginOptions o;
@@ -333,6 +336,26 @@ TEST(DelayMarginTest, BothMarginMatchesBruteForceOnASmallGraph) {
   }
 }
 
+TEST(DelayMarginTest, ExhaustiveSearchFindsWhatTheStructuredFamiliesMiss) {
+  // An irregular graph and gains where no structured channel assignment at tau = 1 is unstable
+  // but some other assignment is: only the exhaustive pass can find it.
+  const Topology t(5, {{0, 1}, {0, 2}, {0, 3}, {3, 4}, {1, 2}});
+  const Gains g{1.5144, 0.4079};
+  double worst = 0.0;
+  const int want = BruteForceMargin(t, g, 0.2, 2, false, true, &worst);
+  ASSERT_EQ(want, 0);
+  DelayMarginOptions o;
+  o.tau_cap = 2;
+  const DelayMarginResult r = CalcConstantDelayMargin(t, g, 0.2, DelayClass::kChannel, o);
+  EXPECT_EQ(r.margin, want);
+  ASSERT_EQ(r.per_tau.size(), 2u);
+  EXPECT_LT(r.per_tau[1].worst_structured_rho, 1.0);
+  EXPECT_EQ(r.deciding_method, "exhaustive");
+  EXPECT_TRUE(r.per_tau[1].worst_is_global);
+  EXPECT_NEAR(r.worst_rho_at_next, worst, 1e-9);
+  EXPECT_NEAR(FullPhiRadius(t, g, 0.2, r.worst_at_next), worst, 1e-9);
+}
+
 TEST(DelayMarginTest, OverBudgetFallsBackToSampling) {
   const SwarmSpec spec = testing::PaperSpec();
   const Topology ring(spec.num_agents, spec.edges);
@@ -340,8 +363,8 @@ TEST(DelayMarginTest, OverBudgetFallsBackToSampling) {
   o.tau_cap = 4;
   o.exhaustive_budget = 10;  // forces the sampled search from tau = 1 on
   o.max_samples = 200;
-  const DelayMarginResult r = CalcConstantDelayMargin(ring, spec.gains, spec.sigma_s,
-                                                      DelayClass::kBoth, o);
+  const DelayMarginResult r =
+      CalcConstantDelayMargin(ring, spec.gains, spec.sigma_s, DelayClass::kBoth, o);
   EXPECT_EQ(r.margin, 2);  // the uniform internal delay 3 is a structured counterexample
   EXPECT_FALSE(r.proven);  // tau = 1, 2 were only sampled
   EXPECT_EQ(r.per_tau[1].method, "sampled");

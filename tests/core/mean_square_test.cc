@@ -8,11 +8,11 @@
 
 #include <gtest/gtest.h>
 
+#include "paper_spec.h"
 #include "skein/core/error_system.h"
 #include "skein/core/lyapunov.h"
 #include "skein/core/random.h"
 #include "skein/core/stability.h"
-#include "paper_spec.h"
 
 namespace skein::core {
 namespace {
@@ -22,7 +22,8 @@ Eigen::MatrixXd RandomSymmetric(int n, std::uint64_t seed) {
   const StepKey key = MakeStepKey(seed, 0);
   for (int a = 0; a < n; ++a) {
     for (int b = a; b < n; ++b) {
-      q(a, b) = q(b, a) = ToUnit(Draw(key, DrawStream::kMonteCarlo, static_cast<std::uint64_t>(a * n + b))) - 0.5;
+      q(a, b) = q(b, a) =
+          ToUnit(Draw(key, DrawStream::kMonteCarlo, static_cast<std::uint64_t>(a * n + b))) - 0.5;
     }
   }
   return q;
@@ -59,6 +60,26 @@ void ForEachOutcome(const Topology& t, const DelayModel& delays, double p, const
   }
 }
 
+// Psi = H Phi G for the reduced state y = [x(t+1); x(t); ...; x(t - tau)]: G lifts y to the
+// consistent full state (v(t-l) = (x(t-l+1) - x(t-l)) / sigma) and H reads y back.
+Eigen::MatrixXd ReducedFromFull(const Eigen::MatrixXd& phi, int n, int tau, double s) {
+  const int nf = 2 * n * (tau + 1), nr = n * (tau + 2);
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(nf, nr), h = Eigen::MatrixXd::Zero(nr, nf);
+  for (int l = 0; l <= tau; ++l) {
+    for (int j = 0; j < n; ++j) {
+      g(2 * n * l + 2 * j, n * (l + 1) + j) = 1.0;  // x_j(t - l)
+      g(2 * n * l + 2 * j + 1, n * l + j) = 1.0 / s;
+      g(2 * n * l + 2 * j + 1, n * (l + 1) + j) = -1.0 / s;
+      h(n * (l + 1) + j, 2 * n * l + 2 * j) = 1.0;
+    }
+  }
+  for (int j = 0; j < n; ++j) {  // x_j(t + 1) = x_j(t) + sigma v_j(t)
+    h(j, 2 * j) = 1.0;
+    h(j, 2 * j + 1) = s;
+  }
+  return h * phi * g;
+}
+
 void ExpectOperatorMatchesBruteForce(const SwarmSpec& spec, const Topology& t) {
   const int tm = spec.tau_m();
   const DelayModel delays(spec.delays, t, tm);
@@ -90,6 +111,23 @@ void ExpectOperatorMatchesBruteForce(const SwarmSpec& spec, const Topology& t) {
     const Eigen::MatrixXd want = Eigen::Map<const Eigen::MatrixXd>(vt.data(), n, n);
     EXPECT_LT((op.Apply(q) - want).cwiseAbs().maxCoeff(), 1e-13);
   }
+  // The reduced (consistent-state) operator against E[Psi Q Psi^T] with Psi = H Phi G.
+  const MeanSquareOperator red(t, spec.gains, spec.sigma_s, tm, delays,
+                               std::vector<double>(t.num_edges(), spec.link.p),
+                               MeanSquareOperator::Representation::kReduced);
+  const int nr = red.state_dim();
+  ASSERT_EQ(nr, t.num_agents() * (tm + 2));
+  const Eigen::MatrixXd qr = RandomSymmetric(nr, 99);
+  Eigen::MatrixXd want_r = Eigen::MatrixXd::Zero(nr, nr), mean_r = Eigen::MatrixXd::Zero(nr, nr);
+  ForEachOutcome(t, delays, spec.link.p, [&](const NetworkRealization& r, double prob) {
+    const Eigen::MatrixXd psi =
+        ReducedFromFull(CalcErrorSystemMatrix(t, spec.gains, spec.sigma_s, tm, r), t.num_agents(),
+                        tm, spec.sigma_s);
+    want_r += prob * psi * qr * psi.transpose();
+    mean_r += prob * psi;
+  });
+  EXPECT_LT((red.Apply(qr) - want_r).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((red.Mean() - mean_r).cwiseAbs().maxCoeff(), 1e-12);
   // The spectral radius of E[Phi (x) Phi] (on all of R^{n x n}) equals rho(T) on symmetric Q.
   const double rho_kron = kron.eigenvalues().cwiseAbs().maxCoeff();
   MeanSquareOptions full;
@@ -113,7 +151,8 @@ TEST(MeanSquareTest, OperatorMatchesBruteForceSharedAgentAndMixedLaws) {
   spec.num_agents = 3;
   spec.edges = {{0, 1}, {1, 2}};
   spec.gains = {0.4, 0.3};
-  spec.delays.internal_per_agent = {DelaySpec{DelaySpec::Kind::kFixed, 1}, std::nullopt, std::nullopt};
+  spec.delays.internal_per_agent = {DelaySpec{DelaySpec::Kind::kFixed, 1}, std::nullopt,
+                                    std::nullopt};
   spec.delays.channel_per_link = {{2, 1, DelaySpec{DelaySpec::Kind::kFixed, 0}}};
   ExpectOperatorMatchesBruteForce(spec, Topology(3, spec.edges));
 }

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "skein/core/error_system.h"
 #include "paper_spec.h"
+#include "skein/core/error_system.h"
 
 namespace skein::core {
 namespace {
@@ -27,9 +27,7 @@ double QuadraticRootRadius(double a1, double a0) {
   return std::sqrt(a0);  // complex pair: |z|^2 = product of the roots
 }
 
-double EigenRadius(const Eigen::Matrix2d& m) {
-  return m.eigenvalues().cwiseAbs().maxCoeff();
-}
+double EigenRadius(const Eigen::Matrix2d& m) { return m.eigenvalues().cwiseAbs().maxCoeff(); }
 
 TEST(StabilityTest, ModeRadiusMatchesEq10RootsInBothRegimes) {
   struct Case {
@@ -38,9 +36,9 @@ TEST(StabilityTest, ModeRadiusMatchesEq10RootsInBothRegimes) {
     bool complex_roots;
   };
   const std::vector<Case> cases = {
-      {{0.08, 0.13}, 1.0, true},   {{0.08, 0.13}, 3.0, true},  {{0.08, 0.13}, 5.0, true},
-      {{0.01, 0.5}, 5.0, false},   {{0.02, 0.9}, 2.0, false},  {{0.5, 0.2}, 4.0, true},
-      {{0.05, 1.9}, 5.0, false},   {{0.3, 3.0}, 4.0, false},   {{0.08, 0.4}, 3.0, false}};
+      {{0.08, 0.13}, 1.0, true}, {{0.08, 0.13}, 3.0, true}, {{0.08, 0.13}, 5.0, true},
+      {{0.01, 0.5}, 5.0, false}, {{0.02, 0.9}, 2.0, false}, {{0.5, 0.2}, 4.0, true},
+      {{0.05, 1.9}, 5.0, false}, {{0.3, 3.0}, 4.0, false},  {{0.08, 0.4}, 3.0, false}};
   for (const Case& c : cases) {
     const double l = c.lambda;
     // Eq. 10: z^2 - (2 - s l k2) z + (1 - s l k2 + s^2 l k1).
@@ -88,7 +86,7 @@ TEST(StabilityTest, JuryUpperBoundaryHasRootMinusOne) {
       EXPECT_FALSE(CheckJury({k1, k2 * (1 + 1e-6)}, kSigma, l));
     }
   }
-  EXPECT_FALSE(CheckJury({0.0, 0.1}, kSigma, 3.0));   // k1 = 0: 1 + a1 + a0 = 0
+  EXPECT_FALSE(CheckJury({0.0, 0.1}, kSigma, 3.0));  // k1 = 0: 1 + a1 + a0 = 0
   EXPECT_FALSE(CheckJury({-0.1, 0.1}, kSigma, 3.0));
   EXPECT_TRUE(CalcJuryK2Interval(-0.1, kSigma, 3.0).empty());
 }
@@ -98,8 +96,9 @@ TEST(StabilityTest, JuryAgreesWithRadiusOnAGrid) {
     for (double k2 = 0.005; k2 < 3.0; k2 *= 1.3) {
       double worst = 0.0;
       for (double l = 1.0; l <= 5.0 + 1e-12; l += 0.25) {
-        worst = std::max(worst, QuadraticRootRadius(-(2.0 - kSigma * l * k2),
-                                                    1.0 - kSigma * l * k2 + kSigma * kSigma * l * k1));
+        worst =
+            std::max(worst, QuadraticRootRadius(-(2.0 - kSigma * l * k2),
+                                                1.0 - kSigma * l * k2 + kSigma * kSigma * l * k1));
       }
       if (std::abs(worst - 1.0) < 1e-9) continue;  // on the boundary
       EXPECT_EQ(CheckJury({k1, k2}, kSigma, 5.0), worst < 1.0) << k1 << " " << k2;
@@ -142,7 +141,8 @@ TEST(StabilityTest, OccurringModesOfTheRing) {
   EXPECT_EQ(all.method, ModeSet::Method::kExhaustiveSubgraphs);
   // Subgraphs of the 4-ring: ring {0,2,2,4}, path P4 {0, 2-sqrt2, 2, 2+sqrt2}, P3 + K1
   // {0,0,1,3}, two K2 {0,0,2,2}, K2 + 2K1 {0,0,0,2}, empty; all shifted by 1.
-  const std::vector<double> want = {1.0, 2.0, 3.0 - std::sqrt(2.0), 3.0, 3.0 + std::sqrt(2.0), 4.0, 5.0};
+  const std::vector<double> want = {1.0, 2.0, 3.0 - std::sqrt(2.0), 3.0, 3.0 + std::sqrt(2.0),
+                                    4.0, 5.0};
   ASSERT_EQ(all.lambdas.size(), want.size());
   std::vector<double> sorted_want = want;
   std::sort(sorted_want.begin(), sorted_want.end());
@@ -161,7 +161,8 @@ TEST(StabilityTest, OccurringModesOfTheRing) {
 
 // Every occurring mode of `g` has rho(M) < 1, checked by eigenvalues of M directly.
 void ExpectAllModesStable(const Gains& g, const ModeSet& modes) {
-  for (const double l : modes.lambdas) EXPECT_LT(EigenRadius(CalcModeMatrix(g, kSigma, l)), 1.0) << l;
+  for (const double l : modes.lambdas)
+    EXPECT_LT(EigenRadius(CalcModeMatrix(g, kSigma, l)), 1.0) << l;
 }
 
 TEST(StabilityTest, UnstableGainsGetAJuryStableSuggestion) {

@@ -12,8 +12,8 @@ namespace {
 // ||.||_inf of the top-left 2N x 2N block of Phi(k) ... Phi(1) for k = n and k = n + 1, from
 // n + 1 fresh draws. Only the first 2N columns of the product are needed, so they are propagated
 // as a 2N-column matrix starting from the identity columns.
-void ProductNorms(const SwarmSpec& scan_spec, const Topology& topology, int n,
-                  std::uint64_t seed, double* norm_n, double* norm_n1) {
+void ProductNorms(const SwarmSpec& scan_spec, const Topology& topology, int n, std::uint64_t seed,
+                  double* norm_n, double* norm_n1) {
   const int tau_m = scan_spec.tau_m();
   const int block = 2 * topology.num_agents();
   const int dim = block * (tau_m + 1);
@@ -31,8 +31,8 @@ void ProductNorms(const SwarmSpec& scan_spec, const Topology& topology, int n,
 
 }  // namespace
 
-Algorithm1Run RunAlgorithm1Once(const SwarmSpec& spec, const Topology& topology,
-                                std::uint64_t seed, const Algorithm1Options& options) {
+Algorithm1Run RunAlgorithm1Once(const SwarmSpec& spec, const Topology& topology, std::uint64_t seed,
+                                const Algorithm1Options& options) {
   Algorithm1Run run;
   int tau_m = 0;
   int t_counter = 0;
@@ -43,8 +43,8 @@ Algorithm1Run RunAlgorithm1Once(const SwarmSpec& spec, const Topology& topology,
       break;
     }
     ++t_counter;
-    const std::uint64_t pass_seed =
-        Draw(MakeStepKey(seed, run.passes), DrawStream::kAlgorithm1, static_cast<std::uint64_t>(tau_m));
+    const std::uint64_t pass_seed = Draw(MakeStepKey(seed, run.passes), DrawStream::kAlgorithm1,
+                                         static_cast<std::uint64_t>(tau_m));
     ++run.passes;
     double norm_n = 0.0, norm_n1 = 0.0;
     ProductNorms(MakeDelayScanSpec(spec, tau_m, options.laws), topology, options.n, pass_seed,

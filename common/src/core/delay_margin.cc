@@ -470,8 +470,8 @@ bool IsSchurStable(const Eigen::VectorXd& coeffs, double radius) {
   return true;
 }
 
-double CalcConstantDelaySpectralRadius(const Topology& topology, const Gains& gains,
-                                       double sigma_s, const ConstantDelays& delays) {
+double CalcConstantDelaySpectralRadius(const Topology& topology, const Gains& gains, double sigma_s,
+                                       const ConstantDelays& delays) {
   return Evaluator(topology, gains, sigma_s).Rho(delays);
 }
 
@@ -631,27 +631,31 @@ DelayMarginResult CalcConstantDelayMargin(const Topology& topology, const Gains&
       for (int s = 0; s < samples; ++s) {
         int top = 0;
         for (int q = 0; q < k; ++q) {
-          a[q] = ToIndex(Draw(key, DrawStream::kMonteCarlo, (static_cast<std::uint64_t>(s) << 20) | q),
-                         tau + 1);
+          a[q] =
+              ToIndex(Draw(key, DrawStream::kMonteCarlo, (static_cast<std::uint64_t>(s) << 20) | q),
+                      tau + 1);
           top = std::max(top, a[q]);
         }
         if (top < tau) {
-          a[ToIndex(Draw(key, DrawStream::kMonteCarlo, (static_cast<std::uint64_t>(s) << 20) | 0xFFFFF),
-                    k)] = tau;
+          a[ToIndex(
+              Draw(key, DrawStream::kMonteCarlo, (static_cast<std::uint64_t>(s) << 20) | 0xFFFFF),
+              k)] = tau;
         }
         check(a);
       }
       // Coordinate ascent on the exact rho from the worst assignment found so far: each pass tries
-      // every value of every slot and keeps improvements, within the remaining work budget.
-      double work = samples * cost;
+      // every value of every slot and keeps improvements, while the work (structured families,
+      // samples and ascent) stays within twice the sampling budget.
+      const double eig_cost = 25.0 * Power(n * (tau + 2), 3);
+      double work = samples * cost + static_cast<double>(v.evaluated - samples) * eig_cost;
       std::vector<int> cur = worst_slots;
       double cur_rho = v.worst_rho;
-      const double eig_cost = 25.0 * Power(n * (tau + 2), 3);
       bool improved = !cur.empty();
       for (int pass = 0; improved && pass < 4; ++pass) {
         improved = false;
-        for (int q = 0; q < k && work < 2.0 * options.sample_work_budget; ++q) {
-          for (int val = 0; val <= tau; ++val) {
+        for (int q = 0; q < k; ++q) {
+          for (int val = 0; val <= tau && work + eig_cost <= 2.0 * options.sample_work_budget;
+               ++val) {
             if (val == cur[q]) continue;
             std::vector<int> cand = cur;
             cand[q] = val;

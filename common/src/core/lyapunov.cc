@@ -45,8 +45,10 @@ Eigen::VectorXd RandomUnitVector(int n, std::uint64_t seed) {
   Eigen::VectorXd v(n);
   for (int k = 0; k < n; ++k) {
     // Box–Muller; 1 - u keeps the logarithm finite.
-    const double u1 = 1.0 - ToUnit(Draw(key, DrawStream::kMonteCarlo, 2 * static_cast<std::uint64_t>(k)));
-    const double u2 = ToUnit(Draw(key, DrawStream::kMonteCarlo, 2 * static_cast<std::uint64_t>(k) + 1));
+    const double u1 =
+        1.0 - ToUnit(Draw(key, DrawStream::kMonteCarlo, 2 * static_cast<std::uint64_t>(k)));
+    const double u2 =
+        ToUnit(Draw(key, DrawStream::kMonteCarlo, 2 * static_cast<std::uint64_t>(k) + 1));
     v[k] = std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
   }
   return v / v.norm();
@@ -66,7 +68,8 @@ LyapunovEstimate EstimateLyapunovExponent(const SwarmSpec& spec, const Topology&
   Eigen::MatrixXd x(dim, 1), y(dim, 1);
   const StepKey run_key = MakeStepKey(seed, tau_m);
   for (int run = 0; run < runs; ++run) {
-    const std::uint64_t run_seed = Draw(run_key, DrawStream::kMonteCarlo, static_cast<std::uint64_t>(run));
+    const std::uint64_t run_seed =
+        Draw(run_key, DrawStream::kMonteCarlo, static_cast<std::uint64_t>(run));
     NetworkProcess net(spec, topology, run_seed);
     x.col(0) = RandomUnitVector(dim, run_seed);
     double log_growth = 0.0;

@@ -109,7 +109,8 @@ std::vector<std::vector<int>> LawPreservingAutomorphisms(const Topology& topolog
   std::vector<std::vector<int>> out;
   for (const std::vector<int>& perm : CalcGraphAutomorphisms(topology)) {
     bool ok = true;
-    for (int i = 0; i < n && ok; ++i) ok = SameLaw(delays.internal_law(i), delays.internal_law(perm[i]));
+    for (int i = 0; i < n && ok; ++i)
+      ok = SameLaw(delays.internal_law(i), delays.internal_law(perm[i]));
     for (int e = 0; e < topology.num_edges() && ok; ++e) {
       const Edge& ed = topology.edges()[e];
       for (const auto& [from, to] : {std::pair{ed.i, ed.j}, std::pair{ed.j, ed.i}}) {
@@ -125,8 +126,8 @@ std::vector<std::vector<int>> LawPreservingAutomorphisms(const Topology& topolog
 
 // Orbits of unordered index pairs {a <= b} under a permutation group on {0..n-1}.
 struct PairOrbits {
-  std::vector<int> orbit_of;                   // by packed pair index
-  std::vector<std::pair<int, int>> rep;        // one pair per orbit
+  std::vector<int> orbit_of;             // by packed pair index
+  std::vector<std::pair<int, int>> rep;  // one pair per orbit
   std::vector<std::vector<std::pair<int, int>>> members;
 };
 
@@ -385,6 +386,11 @@ Eigen::MatrixXd MeanSquareOperator::Apply(const Eigen::MatrixXd& q) const {
       t(u_row_[i], u_row_[k]) += s;
     }
   }
+  // The result is symmetric up to rounding; symmetrise so that repeated application cannot feed
+  // the (meaningless) action of these formulas on antisymmetric rounding residue.
+  for (int c = 0; c < n_; ++c) {
+    for (int r = c + 1; r < n_; ++r) t(r, c) = t(c, r) = 0.5 * (t(r, c) + t(c, r));
+  }
   return t;
 }
 
@@ -405,7 +411,8 @@ std::vector<int> MeanSquareOperator::StatePermutation(const std::vector<int>& ag
   if (representation_ == Representation::kFull) {
     for (int l = 0; l <= tau_m_; ++l) {
       for (int i = 0; i < nn; ++i) {
-        for (int c = 0; c < 2; ++c) out[2 * nn * l + 2 * i + c] = 2 * nn * l + 2 * agent_perm[i] + c;
+        for (int c = 0; c < 2; ++c)
+          out[2 * nn * l + 2 * i + c] = 2 * nn * l + 2 * agent_perm[i] + c;
       }
     }
   } else {
@@ -542,7 +549,8 @@ MeanSquareRadius CalcMeanSquareRadius(const SwarmSpec& spec, const Topology& top
         }
         const Eigen::MatrixXd t = op.Apply(q);
         y->resize(dim);
-        for (Eigen::Index o = 0; o < dim; ++o) (*y)[o] = t(orbits.rep[o].first, orbits.rep[o].second);
+        for (Eigen::Index o = 0; o < dim; ++o)
+          (*y)[o] = t(orbits.rep[o].first, orbits.rep[o].second);
       };
       Eigen::VectorXd start = Eigen::VectorXd::Zero(dim);  // the identity matrix
       for (int a = 0; a < n; ++a) start[orbits.orbit_of[PackedIndex(n, a, a)]] = 1.0;
@@ -632,8 +640,8 @@ MeanSquareScan ScanMeanSquare(const SwarmSpec& spec, const Topology& topology,
     scan.per_tau.push_back(r);
     if (options.progress) {
       std::ostringstream os;
-      os << "mean-square tau_m=" << tau << ": rho(T) = " << r.radius << " (" << r.method
-         << ", dim " << r.dimension << ")";
+      os << "mean-square tau_m=" << tau << ": rho(T) = " << r.radius << " (" << r.method << ", dim "
+         << r.dimension << ")";
       options.progress(os.str());
     }
     if (!(r.radius < 1.0)) {

@@ -62,7 +62,8 @@ GainSuggestion LineSearchK2(double k1, double sigma_s, const Interval& interval,
   }
   const double k2 = 0.5 * (a + b);
   const double r = WorstRadius({k1, k2}, sigma_s, lambdas);
-  if (r < best.rho_max && k2 > interval.lo && k2 < interval.hi) best = {{k1, k2}, r, "k2_line_search"};
+  if (r < best.rho_max && k2 > interval.lo && k2 < interval.hi)
+    best = {{k1, k2}, r, "k2_line_search"};
   return best;
 }
 

@@ -39,11 +39,10 @@ void Apply(const config::TopicQos& q, Qos* qos) {
   qos->history().depth = q.history_depth;
 }
 
-}  // namespace
-
-fdds::DataWriterQos MakeWriterQos(const config::DdsSettings& s, TopicKind kind,
-                                  const QosTiming& timing) {
-  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+// Writer and reader take the same reliability, durability, history, DEADLINE and LIFESPAN.
+// LIFESPAN is enforced by the reader's own QoS in Fast DDS 2.9, so both sides carry it.
+template <class Qos>
+Qos Make(Qos qos, const config::DdsSettings& s, TopicKind kind, const QosTiming& timing) {
   Apply(Pick(s, kind), &qos);
   // Data sharing would bypass the configured transports; keep every sample on the wire we chose.
   qos.data_sharing().off();
@@ -55,18 +54,16 @@ fdds::DataWriterQos MakeWriterQos(const config::DdsSettings& s, TopicKind kind,
   return qos;
 }
 
+}  // namespace
+
+fdds::DataWriterQos MakeWriterQos(const config::DdsSettings& s, TopicKind kind,
+                                  const QosTiming& timing) {
+  return Make(fdds::DATAWRITER_QOS_DEFAULT, s, kind, timing);
+}
+
 fdds::DataReaderQos MakeReaderQos(const config::DdsSettings& s, TopicKind kind,
                                   const QosTiming& timing) {
-  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
-  Apply(Pick(s, kind), &qos);
-  qos.data_sharing().off();
-  if (IsTimed(kind, timing)) {
-    qos.deadline().period = eprosima::fastrtps::Duration_t(s.deadline_factor * timing.sigma_s);
-    // Lifespan is enforced by the reader's own QoS (Fast DDS 2.9).
-    const double life = s.lifespan_s > 0 ? s.lifespan_s : timing.t_m_s;
-    if (life > 0) qos.lifespan().duration = eprosima::fastrtps::Duration_t(life);
-  }
-  return qos;
+  return Make(fdds::DATAREADER_QOS_DEFAULT, s, kind, timing);
 }
 
 }  // namespace skein::dds

@@ -1,8 +1,7 @@
 #pragma once
 /// @file
-/// The paper's Algorithm 1 (Section III-B) for the "maximum allowed delay" tau_m, implemented as
-/// printed so that users can compare with the paper. It is a randomised procedure: repeated runs
-/// return different tau_m, so it is run many times and reported as a histogram.
+/// The paper's Algorithm 1 (Section III-B) for tau_m, exactly as printed; it is randomised, so it is
+/// run many times and reported as a histogram.
 
 #include <cstdint>
 #include <functional>
@@ -46,8 +45,8 @@ struct Algorithm1Run {
   bool capped = false;
   int passes = 0;  ///< passes of the while loop
 };
-Algorithm1Run RunAlgorithm1Once(const SwarmSpec& spec, const Topology& topology,
-                                std::uint64_t seed, const Algorithm1Options& options);
+Algorithm1Run RunAlgorithm1Once(const SwarmSpec& spec, const Topology& topology, std::uint64_t seed,
+                                const Algorithm1Options& options);
 
 struct Algorithm1Result {
   int runs = 0;

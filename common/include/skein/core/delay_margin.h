@@ -1,8 +1,7 @@
 #pragma once
 /// @file
-/// Worst-case constant delays (paper Section III-B, Eq. 12-14 with every base link alive): the
-/// spectral radius of Phi for a constant delay assignment, and the largest delay bound tau such that
-/// every constant assignment with delays <= tau is Schur stable (internal only, channel only, both).
+/// Worst-case constant delays (Section III-B, Eq. 12-14, every link alive): rho(Phi) per assignment
+/// and the largest delay bound with every assignment stable (internal, channel, both).
 
 #include <cstdint>
 #include <functional>
@@ -44,15 +43,15 @@ Eigen::MatrixXd CalcReducedCompanionMatrix(const Topology& topology, const Gains
 Eigen::VectorXd CalcConstantDelayCharPoly(const Topology& topology, const Gains& gains,
                                           double sigma_s, const ConstantDelays& delays);
 
-/// Schur–Cohn test: true iff every root of sum_m coeffs[m] z^m (ascending, coeffs.tail != 0) lies in
-/// |z| < radius. Each step checks |a_0| < |a_d| and replaces p by (a_d p - a_0 p*) / z, where
+/// Schur–Cohn test: true iff every root of sum_m coeffs[m] z^m (ascending, coeffs.tail != 0) lies
+/// in |z| < radius. Each step checks |a_0| < |a_d| and replaces p by (a_d p - a_0 p*) / z, where
 /// p*(z) = z^d p(1/z) is the reversed polynomial.
 bool IsSchurStable(const Eigen::VectorXd& coeffs, double radius = 1.0);
 
 /// rho(Phi) for a constant assignment (with every base link alive), from the eigenvalues of the
 /// reduced companion matrix (equivalently of Phi built for tau_m = the largest delay used).
-double CalcConstantDelaySpectralRadius(const Topology& topology, const Gains& gains,
-                                       double sigma_s, const ConstantDelays& delays);
+double CalcConstantDelaySpectralRadius(const Topology& topology, const Gains& gains, double sigma_s,
+                                       const ConstantDelays& delays);
 
 /// The automorphisms of the base graph as agent permutations perm[i] = image of i, by an exhaustive
 /// backtracking search (vertices in breadth-first order, each extension checked for degree and
@@ -73,11 +72,11 @@ struct DelayMarginOptions {
   /// most this, and the raw enumeration is at most raw_factor times this; else sampled.
   double exhaustive_budget = 2e5;
   double raw_factor = 64.0;
-  int max_samples = 4000;        ///< random assignments per tau when sampling
-  int min_samples = 4;            ///< ... at least this many, whatever their cost
+  int max_samples = 4000;           ///< random assignments per tau when sampling
+  int min_samples = 4;              ///< ... at least this many, whatever their cost
   double sample_work_budget = 2e9;  ///< estimated flops per tau spent on random samples
-  std::uint64_t seed = 1;         ///< for the sampled search
-  int max_group_order = 5040;  ///< see CalcGraphAutomorphisms
+  std::uint64_t seed = 1;           ///< for the sampled search
+  int max_group_order = 5040;       ///< see CalcGraphAutomorphisms
   std::function<void(const std::string&)> progress;  ///< optional progress lines
 };
 
@@ -111,8 +110,8 @@ struct DelayMarginResult {
   /// True if every stable tau <= margin was settled exhaustively (otherwise the margin is an upper
   /// estimate: a sampled search may have missed an unstable assignment).
   bool proven = false;
-  int group_order = 1;  ///< automorphisms used
-  std::string deciding_method;  ///< method at tau = margin + 1 (or at the cap)
+  int group_order = 1;             ///< automorphisms used
+  std::string deciding_method;     ///< method at tau = margin + 1 (or at the cap)
   double worst_rho_at_next = 0.0;  ///< worst rho found at margin + 1 (at the cap if cap_hit)
   ConstantDelays worst_at_next;
   std::vector<TauVerdict> per_tau;

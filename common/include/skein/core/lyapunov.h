@@ -1,8 +1,7 @@
 #pragma once
 /// @file
-/// The top Lyapunov exponent of the random error system (paper Eq. 19, delta(t+1) = Phi(t) delta(t))
-/// by Monte Carlo over seeded runs, with a 95% confidence interval, scanned over tau_m; and a
-/// matrix-free product with Phi(t).
+/// The top Lyapunov exponent of delta(t+1) = Phi(t) delta(t) (Eq. 19) by seeded Monte Carlo with a
+/// 95% confidence interval per tau_m, and a matrix-free product with Phi(t).
 
 #include <cstdint>
 #include <functional>
@@ -44,9 +43,9 @@ struct LyapunovEstimate {
 
 /// Estimates the exponent for `spec` as given (its delay laws and tau_m). Run r uses the seed
 /// Draw(MakeStepKey(seed, tau_m), kMonteCarlo, r).
-LyapunovEstimate EstimateLyapunovExponent(const SwarmSpec& spec, const Topology& topology, int runs,
-                                          std::int64_t steps, std::uint64_t seed,
-                                          const std::function<void(const std::string&)>& progress = {});
+LyapunovEstimate EstimateLyapunovExponent(
+    const SwarmSpec& spec, const Topology& topology, int runs, std::int64_t steps,
+    std::uint64_t seed, const std::function<void(const std::string&)>& progress = {});
 
 struct LyapunovOptions {
   int runs = 32;

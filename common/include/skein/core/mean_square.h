@@ -1,9 +1,7 @@
 #pragma once
 /// @file
-/// Mean-square stability of the random error system (paper Eq. 19 with random links and delays):
-/// the exact second-moment operator T(Q) = E[Phi Q Phi^T] and its spectral radius, scanned over the
-/// delay bound tau_m. Also the delay laws that every tau_m scan (mean square, Lyapunov, Algorithm 1)
-/// uses.
+/// Mean-square stability under random links and delays: the exact second-moment operator
+/// T(Q) = E[Phi Q Phi^T] (Eq. 19), its spectral radius per tau_m, and the scans' delay laws.
 
 #include <cstdint>
 #include <functional>
@@ -86,10 +84,10 @@ class MeanSquareOperator {
   // A delay variable u (tau_ii of row agent i, or tau_ji of channel j -> i) with its link part X_u
   // (-(1 + d_i) or w_ij): the atoms of u are c_(i,j,l) = X_u [tau_u = l].
   struct Variable {
-    int row;        // agent i
-    int source;     // agent j
-    int link_part;  // i (degree term) or N + edge
-    double mean_x;  // E[X_u]
+    int row;                                    // agent i
+    int source;                                 // agent j
+    int link_part;                              // i (degree term) or N + edge
+    double mean_x;                              // E[X_u]
     std::vector<double> prob;                   // P(tau_u = l), l = 0..tau_m
     std::vector<std::pair<int, double>> g_bar;  // sum_l P(l) g_(l,j), sparse
   };
@@ -146,14 +144,16 @@ Eigen::MatrixXd CalcInvariantOperatorMatrix(const MeanSquareOperator& op,
 struct MeanSquareOptions {
   int tau_cap = 12;  ///< scan tau_m up to this (reported if hit)
   ScanDelayLaws laws = ScanDelayLaws::kAllUniform;
-  /// Dense eigen-solve when the operator's dimension (after the reductions) is at most this;
-  /// Arnoldi otherwise.
-  int dense_limit = 500;
+  /// Dense eigen-solve (exact) when the operator's dimension after the reductions is at most this;
+  /// Arnoldi otherwise. Arnoldi gives an estimate (see `converged`): clustered spectra, e.g. long
+  /// rings where many slow modes share almost the same radius, can make it settle on a
+  /// sub-dominant eigenvalue.
+  int dense_limit = 700;
   /// Use the reduced (consistent-state) representation and the graph automorphisms that preserve
   /// the link and delay laws (Bernoulli links only). Off: the full Phi operator, no symmetry.
   bool reduce = true;
   double tol = 1e-10;  ///< Arnoldi residual tolerance, relative to |theta|
-  int max_restarts = 20;
+  int max_restarts = 3;
   /// Gilbert–Elliott links: the Markov-jump operator over the 2^|E| joint link states is built
   /// when |E| <= this; otherwise the result is "not available".
   int gilbert_elliott_max_edges = 6;
@@ -164,8 +164,8 @@ struct MeanSquareOptions {
 struct MeanSquareRadius {
   int tau_m = 0;
   bool available = true;
-  double radius = 0.0;  ///< rho(T); NaN if !available
-  std::string method;   ///< "dense", "arnoldi" or "not_available"
+  double radius = 0.0;         ///< rho(T); NaN if !available
+  std::string method;          ///< "dense", "arnoldi" or "not_available"
   std::string representation;  ///< "full" or "reduced"
   int state_dim = 0;           ///< n of the representation used
   int group_order = 1;         ///< state permutations used for the symmetry reduction

@@ -1,8 +1,7 @@
 #pragma once
 /// @file
-/// Delay-free stability of the error modes (paper Section III-A, Eq. 9-10, Theorem 1): the printed
-/// Theorem 1, the corrected complex-root condition, the exact Jury (Schur) region, the spectral
-/// radius of every mode that link failures can produce, and a stable gain when the given one is not.
+/// Delay-free stability of the error modes (Section III-A, Eq. 9-10, Theorem 1 printed/corrected,
+/// Jury region), the mode radii over all link-failure subgraphs, and stable gain suggestions.
 
 #include <array>
 #include <complex>
@@ -50,8 +49,9 @@ struct Interval {
 /// The exact (Jury/Schur) delay-free region for k2 given k1: with a1 = -(2 - sigma lambda k2) and
 /// a0 = 1 - sigma lambda k2 + sigma^2 lambda k1, both roots lie in |z| < 1 iff
 ///   1 + a1 + a0 = sigma^2 lambda k1 > 0                   (k1 > 0),
-///   1 - a1 + a0 = 4 - 2 sigma lambda k2 + sigma^2 lambda k1 > 0  (k2 < 2/(sigma lambda) + sigma k1/2),
-///   |a0| < 1                                              (k2 > sigma k1; a0 > -1 is implied).
+///   1 - a1 + a0 = 4 - 2 sigma lambda k2 + sigma^2 lambda k1 > 0  (k2 < 2/(sigma lambda) + sigma
+///   k1/2), |a0| < 1                                              (k2 > sigma k1; a0 > -1 is
+///   implied).
 /// The upper end is tightest at lambda_top, so the interval is
 /// (sigma k1, 2 / (sigma lambda_top) + sigma k1 / 2); it is empty when k1 <= 0.
 Interval CalcJuryK2Interval(double k1, double sigma_s, double lambda_top);
@@ -67,7 +67,7 @@ struct ModeSet {
     kIntervalBound,        ///< [1, 1 + lambda_max(L_base)]: endpoints, a grid, base eigenvalues
   };
   Method method = Method::kExhaustiveSubgraphs;
-  std::vector<double> lambdas;  ///< ascending, de-duplicated (to 1e-12)
+  std::vector<double> lambdas;        ///< ascending, de-duplicated (to 1e-12)
   double lambda_max_laplacian = 0.0;  ///< lambda_max(L) of the base graph
   double lambda_top = 1.0;            ///< 1 + lambda_max(L_base): the largest lambda that occurs
 };
