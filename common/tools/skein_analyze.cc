@@ -436,8 +436,8 @@ int Run(int argc, char** argv) {
       {"mean-square-cap", "largest tau_m for the mean-square and Lyapunov scans", true, "12"},
       {"exhaustive-budget", "canonical constant-delay assignments per tau before sampling", true,
        "1e5"},
-      {"mean-square-dense-limit",
-       "largest symmetry-reduced operator solved densely (exactly); Arnoldi beyond", true, "700"},
+      {"dense-limit",
+       "mean square: largest reduced operator solved densely (exact)", true, "700"},
       {"keep-fixed-delays", "keep fixed delay laws in the tau_m scans (default: all uniform)",
        false, ""},
       {"seed", "seed of the Monte Carlo and sampled parts", true, "the config's seed"},
@@ -460,7 +460,7 @@ int Run(int argc, char** argv) {
   const int alg1_runs = PositiveInt(args, "algorithm1-runs", 100, 0);
   const int tau_cap = PositiveInt(args, "tau-cap", 8, 0);
   const int ms_cap = PositiveInt(args, "mean-square-cap", 12, 0);
-  const int dense_limit = PositiveInt(args, "mean-square-dense-limit", 700, 0);
+  const int dense_limit = PositiveInt(args, "dense-limit", 700, 0);
   const double budget = args.GetDouble("exhaustive-budget", 1e5);
   if (!(budget >= 0.0)) throw skein::cli::UsageError("option '--exhaustive-budget' must be >= 0");
   const auto laws = args.Has("keep-fixed-delays") ? skein::core::ScanDelayLaws::kKeepFixed

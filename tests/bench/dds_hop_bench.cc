@@ -677,8 +677,8 @@ void WriteJson(const std::string& path, const BenchOptions& o,
   for (const CaseResult& c : cases) ok = ok && c.errors.empty() && c.received > 0;
   w.Key("target_met");
   w.Bool(met && ok);
-  w.Key("errors");
-  w.Bool(!ok);
+  w.Key("ok");  // every case ran and received samples
+  w.Bool(ok);
   w.EndObject();
   f << '\n';
   // netem's own statistics, kept apart so the document above stays flat.

@@ -45,6 +45,7 @@ TAIL_S = 8.0                 # after the flight: agents linger, netem drains, st
 ANALYZE_TIMEOUT_S = 60.0
 NETEM_DRAIN_S = 4.0          # after the agents: netem's own end, then SIGTERM (it writes stats)
 STOP_GRACE_S = 5.0           # SIGTERM -> SIGKILL
+RELAY_MIN_FRACTION = 0.9     # of 2 N p rate samples/s, else the relay counts as broken
 
 
 class Interrupted(Exception):
@@ -449,12 +450,33 @@ def summarize(result, sampler, out, n, start_ns, flight_s):
             "stale_drops_per_agent_max": max(s["stale_drops"] for s in stats),
             "rejected": sum(s["rejected"] for s in stats),
         }
+    # Did the relay work? Agents' final log line counts the neighbour samples they accepted.
+    accepted = []
+    for i in range(1, n + 1):
+        try:
+            with open(os.path.join(out, "logs", f"agent_{i}.log"), encoding="utf-8", errors="replace") as f:
+                m = re.findall(r"final counters: accepted (\d+)", f.read())
+            if m:
+                accepted.append(int(m[-1]))
+        except OSError:
+            pass
+    if accepted:
+        deaf = sum(1 for a in accepted if a == 0)
+        result.setdefault("agents", {})["accepted_samples"] = sum(accepted)
+        result["agents"]["agents_without_samples"] = deaf
+        if deaf:
+            result["errors"].append(f"{deaf} of {len(accepted)} agents accepted no neighbour sample at all")
+    expected = 2 * n * result["p"] * result["rate_hz"]  # ring: 2 directed channels per agent
     netem = read_json(os.path.join(out, "netem_stats.json"))
     if netem:
         result["netem"] = dict(netem)
         result["netem"]["samples_per_s_flight"] = netem["relayed"] / flight_s
+        result["netem"]["samples_per_s_expected"] = expected
+        if netem["relayed"] / flight_s < RELAY_MIN_FRACTION * expected:
+            result["errors"].append(f"netem relayed {netem['relayed'] / flight_s:.0f} samples/s, expected "
+                                    f"~{expected:.0f} (2 N p rate)")
     else:
-        result["errors"].append("netem wrote no stats")
+        result["errors"].append("netem wrote no stats (see logs/netem.log)")
     # Resources over the flight window (or the whole run if the start time is unknown).
     if start_ns is None:
         result["errors"].append("mission start time unknown; resources over the whole run")
@@ -506,14 +528,15 @@ def print_config(r):
         print(f"discovery: {r['mission_readers_matched']}/{r['num_agents'] + 1} mission readers matched after "
               f"{r['discovery_s']:.1f} s (mission published then, start {START_DELAY_S:g} s later)")
     a = r.get("agents")
-    if a:
+    if a and "ticks" in a:
         print(f"deadline misses: {a['late_ticks']} of {a['ticks']} ticks = {a['deadline_miss_pct']:.3f} %"
               f"   (agents reporting {a['reported']}/{r['num_agents']})")
         print(f"loop jitter [us]: p50 {a['jitter_p50_us_median']:.0f} (median agent), "
               f"p99 {a['jitter_p99_us_median']:.0f} (median agent) / {a['jitter_p99_us_worst']:.0f} (worst agent), "
               f"max {a['jitter_max_us']:.0f}")
         print(f"stale drops (age > t_m): {a['stale_drops']} (worst agent {a['stale_drops_per_agent_max']}); "
-              f"rejected samples: {a['rejected']}")
+              f"rejected samples: {a['rejected']}; accepted: {a.get('accepted_samples', '-')} "
+              f"({a.get('agents_without_samples', '-')} agents accepted none)")
     res = r.get("resources", {})
     print(f"{'process':<14}{'CPU % mean':>12}{'CPU % max':>12}{'RSS MB mean':>13}{'RSS MB max':>12}")
     if "agent" in res:
@@ -530,7 +553,8 @@ def print_config(r):
               f"machine busy {fmt(res.get('machine_busy_pct'))} % (the rest is other work on the host)")
     nm = r.get("netem")
     if nm:
-        print(f"netem: {nm['samples_per_s_flight']:.0f} samples/s over the flight ({nm['relayed']} relayed; "
+        print(f"netem: {nm['samples_per_s_flight']:.0f} samples/s over the flight (expected "
+              f"~{nm['samples_per_s_expected']:.0f}; {nm['relayed']} relayed; "
               f"netem's own figure {nm['samples_per_s']:.0f}/s), dropped over t_m {nm['dropped_over_t_m']}, "
               f"hold lateness p50 {nm['hold_lateness_p50_us']:.0f} us, p99 {nm['hold_lateness_p99_us']:.0f} us")
     for e in r["errors"]:
@@ -542,11 +566,11 @@ def targets(results):
     for r in results:
         a = r.get("agents")
         if r["num_agents"] == 64 and r["rate_hz"] == 10:
-            v = a["deadline_miss_pct"] if a else None
+            v = a.get("deadline_miss_pct") if a else None
             out.append({"target": "64 agents at 10 Hz: deadline misses < 0.1 %", "config": r["name"],
                         "value": v, "met": v is not None and v < MISS_TARGET_PCT and not r["errors"]})
         if r["num_agents"] == 16 and r["rate_hz"] == 50:
-            v = a["jitter_p99_us_worst"] if a else None
+            v = a.get("jitter_p99_us_worst") if a else None
             out.append({"target": "16 agents at 50 Hz: loop jitter p99 < 1 ms (worst agent)", "config": r["name"],
                         "value": v, "met": v is not None and v < JITTER_P99_TARGET_US and not r["errors"]})
     return out
