@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The paper's Algorithm 1 (Section III-B) for tau_m, exactly as printed; it is randomised, so it is
-/// run many times and reported as a histogram.
+/// The paper's Algorithm 1 (Section III-B) for tau_m, exactly as printed; it is randomised, so it
+/// is run many times and reported as a histogram.
 
 #include <cstdint>
 #include <functional>
