@@ -348,6 +348,7 @@ def run_config(args, n, rate_hz, index, work):
     build = args.build
     launcher = args.launcher
     result["launcher"] = launcher
+    result["sched_fifo_priority"] = args.chrt if launcher == "own" else 0
     with open("/proc/loadavg", encoding="ascii") as f:
         result["loadavg_before"] = f.read().split()[:3]
     run = Run()
@@ -362,14 +363,15 @@ def run_config(args, n, rate_hz, index, work):
                           os.path.join(logs, "launcher.log"), stdout_path=os.path.join(out, "summary.json"))
             waiters = [p]
         else:
-            run.start("netem", [os.path.join(build, "skein_netem"), *common, "--mode", "realtime",
+            rt = ["chrt", "-f", str(args.chrt)] if args.chrt else []
+            run.start("netem", [*rt, os.path.join(build, "skein_netem"), *common, "--mode", "realtime",
                                 "--startup-timeout", str(args.startup_s + START_DELAY_S + 5),
                                 "--stats-json", os.path.join(out, "netem_stats.json")],
                       os.path.join(logs, "netem.log"))
             waiters = []
             for i in range(1, n + 1):
                 waiters.append(run.start(f"agent_{i}", [
-                    os.path.join(build, "skein_agent"), *common, "--id", str(i), "--mode", "realtime",
+                    *rt, os.path.join(build, "skein_agent"), *common, "--id", str(i), "--mode", "realtime",
                     "--mission-timeout", str(args.startup_s + START_DELAY_S + 5),
                     "--stats-json", os.path.join(out, f"agent_{i}_stats.json")],
                     os.path.join(logs, f"agent_{i}.log")))
@@ -520,7 +522,8 @@ def fmt(v, spec=".1f"):
 
 def print_config(r):
     print(f"\n== {r['name']}: ring of {r['num_agents']}, sigma {r['sigma_s']:g} s, t_m {r['t_m_s']:g} s, "
-          f"p {r['p']}, {r['steps']} steps ({r['flight_s']:.0f} s), launcher {r.get('launcher', '-')}, "
+          f"p {r['p']}, {r['steps']} steps ({r['flight_s']:.0f} s), launcher {r.get('launcher', '-')}"
+          f"{', SCHED_FIFO ' + str(r['sched_fifo_priority']) if r.get('sched_fifo_priority') else ''}, "
           f"wall {r.get('wall_s', 0):.0f} s ==")
     print(f"gains: {r.get('gain_check', '-')}; load average before/after: "
           f"{' '.join(r.get('loadavg_before', []))} / {' '.join(r.get('loadavg_after', []))}")
@@ -607,6 +610,8 @@ def main():
     ap.add_argument("--domain", type=int, default=90, help="DDS domain of the first configuration (+1 each)")
     ap.add_argument("--k1", type=float, default=1.0, help="gain on the position error [1/s^2]")
     ap.add_argument("--k2", type=float, default=1.5, help="gain on the velocity error [1/s]")
+    ap.add_argument("--chrt", type=int, default=0,
+                    help="own launcher: run netem and the agents under SCHED_FIFO at this priority (chrt -f)")
     ap.add_argument("--json", help="write all results as JSON to this file")
     ap.add_argument("--work", help="directory for scenarios, logs and stats (default: a new temp dir)")
     args = ap.parse_args()
