@@ -204,7 +204,23 @@ TEST(DelayMarginTest, AutomorphismGroupOrders) {
   for (const auto& [n, edges] : std::vector<std::pair<int, std::vector<Edge>>>{
            {6, {{0, 1}, {0, 2}, {0, 3}, {3, 4}, {4, 5}, {1, 2}}},
            {6, {{0, 1}, {1, 2}, {3, 4}}},
-           {7, {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6}, {6, 4}}}}) {
+           {7, {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6}, {6, 4}}},
+           // The cube Q3 (48 automorphisms) and the triangular prism (12): breadth-first
+           // extension alone (without checking every mapped pair) would accept non-automorphisms.
+           {8,
+            {{0, 1},
+             {0, 2},
+             {0, 4},
+             {1, 3},
+             {1, 5},
+             {2, 3},
+             {2, 6},
+             {3, 7},
+             {4, 5},
+             {4, 6},
+             {5, 7},
+             {6, 7}}},
+           {6, {{0, 1}, {1, 2}, {2, 0}, {3, 4}, {4, 5}, {5, 3}, {0, 3}, {1, 4}, {2, 5}}}}) {
     const Topology t(n, edges);
     std::vector<int> perm(n);
     std::iota(perm.begin(), perm.end(), 0);
