@@ -41,8 +41,16 @@ Simulator::Simulator(const SwarmSpec& spec)
       ring_((static_cast<std::size_t>(spec.tau_m()) + 2) * spec.num_agents),
       ring_step_(static_cast<std::size_t>(spec.tau_m()) + 2),
       ref_ring_(static_cast<std::size_t>(spec.tau_m()) + 3),
-      inputs_(spec.num_agents),
-      scratch_(static_cast<std::size_t>(topology_.max_degree())) {
+      inputs_(spec.num_agents) {
+  // The channel j -> i of every adjacency entry (i, k), in adjacency order.
+  adj_channel_.reserve(2 * static_cast<std::size_t>(topology_.num_edges()));
+  for (int i = 0; i < topology_.num_agents(); ++i) {
+    const int* nb = topology_.neighbours_begin(i);
+    const int* ne = topology_.neighbour_edges_begin(i);
+    for (int k = 0; k < topology_.degree(i); ++k) {
+      adj_channel_.push_back(Topology::ChannelId(ne[k], nb[k], i));
+    }
+  }
   const std::size_t slots = ring_step_.size();
   for (std::size_t k = 0; k < slots; ++k) {
     const std::int64_t s = -static_cast<std::int64_t>(k);  // steps 0, -1, ..., -(tau_m + 1)
@@ -83,42 +91,45 @@ const StepView& Simulator::Step() {
   const AgentState* xi = states_.data();
   AgentState* xi_next = next_states_.data();
   Vec3* inputs = inputs_.data();
-  ControlSample* scratch = scratch_.data();
   const Gains gains = spec_.gains;
   const double sigma_s = spec_.sigma_s;
   const std::size_t slots = ring_step_.size();
   const std::size_t nn = static_cast<std::size_t>(n);
   const AgentState* ring = ring_.data();
   const std::int64_t* ring_step = ring_step_.data();
-  const auto sample = [&](int delay, int j, AgentState* out) {
-    if (delay < 0 || delay > tau_m_) return false;
+  const int* adj_channel = adj_channel_.data();
+  // Where xi_j(t - delay) lives in the ring, or nullptr if that step is not held (the link is then
+  // treated as down, as in the agents' StateHistory).
+  const auto sample = [&](int delay, int j) -> const AgentState* {
+    if (delay < 0 || delay > tau_m_) return nullptr;
     const std::size_t back = slot_t + slots - static_cast<std::size_t>(delay);
     const std::size_t slot = back >= slots ? back - slots : back;
-    if (ring_step[slot] != t - delay) return false;
-    *out = ring[slot * nn + static_cast<std::size_t>(j)];
-    return true;
+    if (ring_step[slot] != t - delay) return nullptr;
+    return ring + slot * nn + static_cast<std::size_t>(j);
   };
   for (int i = 0; i < n; ++i) {
     const int tau_ii = internal_delay[i];
-    ControlSample self;
-    sample(tau_ii, i, &self.state);
-    self.ref = compensated ? RefsAt(t - tau_ii)[i] : ref_now[i];
-    std::size_t count = 0;
+    const AgentState* self = sample(tau_ii, i);
+    const Vec3 s_i = CalcErrorTerm(gains, self != nullptr ? *self : AgentState{},
+                                   compensated ? RefsAt(t - tau_ii)[i] : ref_now[i]);
+    const Vec3 ff = reference_.Feedforward(ref_now[i], ref_next[i]);
+    Vec3 u = StartControlInput(s_i, ff);
     const int* nb = topology_.neighbours_begin(i);
     const int* ne = topology_.neighbour_edges_begin(i);
+    const int* ch = adj_channel + topology_.adjacency_offset(i);
     const int degree = topology_.degree(i);
     for (int k = 0; k < degree; ++k) {
-      const int e = ne[k];
       const int j = nb[k];
-      const int tau_ji = channel_delay[Topology::ChannelId(e, j, i)];
-      ControlSample& s = scratch[count];
-      const bool ok = sample(tau_ji, j, &s.state);
-      s.ref = compensated ? RefsAt(t - tau_ji)[j] : ref_now[j];
-      count += static_cast<std::size_t>(ok & (alive[e] != 0));
+      const int tau_ji = channel_delay[ch[k]];
+      const AgentState* x = sample(tau_ji, j);
+      const bool w_ij = x != nullptr && alive[ne[k]] != 0;
+      const Reference& r_j = compensated ? RefsAt(t - tau_ji)[j] : ref_now[j];
+      // A missing sample still goes through the arithmetic (on a zero state) and is then
+      // discarded by the select in AddConsensusTerm, so the loop has no data-dependent branch.
+      AddConsensusTerm(s_i, CalcErrorTerm(gains, x != nullptr ? *x : AgentState{}, r_j), w_ij, &u);
     }
-    const Vec3 ff = reference_.Feedforward(ref_now[i], ref_next[i]);
-    inputs[i] = CalcControlInput(gains, self, std::span<const ControlSample>(scratch, count), ff);
-    xi_next[i] = StepModel(xi[i], inputs[i], sigma_s);
+    inputs[i] = u;
+    xi_next[i] = StepModel(xi[i], u, sigma_s);
   }
   std::swap(states_, next_states_);  // states_ = xi(t+1); next_states_ keeps xi(t) for the view
   view_.step = t;

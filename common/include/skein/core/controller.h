@@ -24,14 +24,36 @@ struct ControlSample {
   Reference ref;
 };
 
-/// Per-axis formation error term s = k1 (x - r_x) + k2 (v - r_v) of one sample.
-inline Vec3 CalcErrorTerm(const Gains& k, const ControlSample& s) {
+/// Per-axis formation error term s = k1 (x - r_x) + k2 (v - r_v) of a state against a reference.
+inline Vec3 CalcErrorTerm(const Gains& k, const AgentState& xi, const Reference& r) {
   Vec3 out;
 #pragma GCC unroll 3
   for (int a = 0; a < 3; ++a) {
-    out[a] = k.k1 * (s.state.pos[a] - s.ref.pos[a]) + k.k2 * (s.state.vel[a] - s.ref.vel[a]);
+    out[a] = k.k1 * (xi.pos[a] - r.pos[a]) + k.k2 * (xi.vel[a] - r.vel[a]);
   }
   return out;
+}
+inline Vec3 CalcErrorTerm(const Gains& k, const ControlSample& s) {
+  return CalcErrorTerm(k, s.state, s.ref);
+}
+
+/// The start of Eq. 12 before any neighbour: u = kappa Delta r_iv - s_i.
+inline Vec3 StartControlInput(const Vec3& s_i, const Vec3& feedforward) {
+  Vec3 u;
+#pragma GCC unroll 3
+  for (int a = 0; a < 3; ++a) u[a] = feedforward[a] - s_i[a];
+  return u;
+}
+
+/// One neighbour's consensus term of Eq. 12, u += w_ij (s_j - s_i), with w_ij in {0, 1}. With
+/// w_ij = 0, u is left exactly as it was (a select, not an addition of zero), so a caller that
+/// visits every base link and one that visits only the alive ones get bit-identical inputs.
+inline void AddConsensusTerm(const Vec3& s_i, const Vec3& s_j, bool w_ij, Vec3* u) {
+#pragma GCC unroll 3
+  for (int a = 0; a < 3; ++a) {
+    const double sum = (*u)[a] + (s_j[a] - s_i[a]);
+    (*u)[a] = w_ij ? sum : (*u)[a];
+  }
 }
 
 /// Hybrid-delay formation protocol for agent i (paper Eq. 12; Eq. 21 when r includes h), with
@@ -48,14 +70,8 @@ inline Vec3 CalcErrorTerm(const Gains& k, const ControlSample& s) {
 inline Vec3 CalcControlInput(const Gains& k, const ControlSample& self,
                              std::span<const ControlSample> neighbours, const Vec3& feedforward) {
   const Vec3 s_i = CalcErrorTerm(k, self);
-  Vec3 u;
-#pragma GCC unroll 3
-  for (int a = 0; a < 3; ++a) u[a] = feedforward[a] - s_i[a];
-  for (const ControlSample& n : neighbours) {
-    const Vec3 s_j = CalcErrorTerm(k, n);
-#pragma GCC unroll 3
-    for (int a = 0; a < 3; ++a) u[a] += s_j[a] - s_i[a];
-  }
+  Vec3 u = StartControlInput(s_i, feedforward);
+  for (const ControlSample& n : neighbours) AddConsensusTerm(s_i, CalcErrorTerm(k, n), true, &u);
   return u;
 }
 

@@ -73,7 +73,7 @@ class Simulator {
   std::vector<std::int64_t> ring_step_;
   std::vector<std::vector<Reference>> ref_ring_;  // r(s) for s in [t - tau_m - 1, t + 1]
   std::vector<Vec3> inputs_;
-  std::vector<ControlSample> scratch_;
+  std::vector<int> adj_channel_;  // channel id j -> i per adjacency entry of i, in adjacency order
   NetworkRealization realization_;
   StepView view_;
 };

@@ -30,6 +30,9 @@ class Topology {
   const int* neighbours_end(int i) const { return adj_.data() + offset_[i + 1]; }
   const int* neighbour_edges_begin(int i) const { return adj_edge_.data() + offset_[i]; }
   int degree(int i) const { return offset_[i + 1] - offset_[i]; }
+  /// Index of agent i's first entry in the adjacency arrays (neighbours_begin(i) - adjacency
+  /// start).
+  int adjacency_offset(int i) const { return offset_[i]; }
   int max_degree() const;
 
   /// Id of the directed channel from -> to over undirected edge e: 2e + (from < to ? 0 : 1).
