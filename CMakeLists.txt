@@ -71,7 +71,9 @@ add_custom_command(
     ${SKEIN_IDL_OUT}/skeinTypeObject.h
   COMMAND ${CMAKE_COMMAND} -E make_directory ${SKEIN_IDL_OUT}
   COMMAND ${FASTDDSGEN} -typeobject -replace -d ${SKEIN_IDL_OUT} ${CMAKE_SOURCE_DIR}/idl/skein.idl
-  DEPENDS ${CMAKE_SOURCE_DIR}/idl/skein.idl
+  COMMAND ${CMAKE_COMMAND} -DFILE=${SKEIN_IDL_OUT}/skeinTypeObject.cxx
+    -P ${CMAKE_SOURCE_DIR}/cmake/patch_typeobject.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/idl/skein.idl ${CMAKE_SOURCE_DIR}/cmake/patch_typeobject.cmake
   COMMENT "fastddsgen -typeobject idl/skein.idl"
   VERBATIM)
 add_library(skein_msgs STATIC ${SKEIN_IDL_SOURCES})
@@ -80,7 +82,8 @@ target_link_libraries(skein_msgs PUBLIC fastrtps fastcdr)
 set_target_properties(skein_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # --- DDS wiring shared by agent, netem and ground station (the only Fast DDS includes) ---------
-add_library(skein_dds common/src/dds/participant.cc common/src/dds/topics.cc common/src/dds/convert.cc)
+add_library(skein_dds common/src/dds/participant.cc common/src/dds/topics.cc common/src/dds/convert.cc
+  common/src/dds/link_dst_filter.cc)
 target_link_libraries(skein_dds PUBLIC skein_core skein_config skein_msgs PRIVATE skein_warnings)
 
 # --- Tools ------------------------------------------------------------------------------------
@@ -142,6 +145,10 @@ target_link_libraries(skein_netem PRIVATE skein_dds skein_cli skein_warnings)
 # --- Real-process DDS tests (label "dds"); each uses its own DDS domain ------------------------
 add_executable(skein_inject tests/dds/inject.cc)
 target_link_libraries(skein_inject PRIVATE skein_dds skein_cli skein_warnings)
+# The DDS wiring inside one process (content filter, resource limits): plain gtests, no label.
+add_executable(skein_dds_tests tests/dds/unit/dds_wiring_test.cc)
+target_link_libraries(skein_dds_tests PRIVATE skein_dds GTest::gtest_main skein_warnings)
+gtest_discover_tests(skein_dds_tests DISCOVERY_TIMEOUT 60)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 foreach(t lockstep_bitexact realtime bad_samples stale_and_dead config_errors)
   add_test(NAME dds.${t} COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/dds/${t}_test.py)

@@ -14,6 +14,7 @@
 #include "skein/core/sample_check.h"
 #include "skein/dds/convert.h"
 #include "skein/dds/endpoint.h"
+#include "skein/dds/link_dst_filter.h"
 #include "skein/dds/topics.h"
 #include "skeinPubSubTypes.h"
 
@@ -36,7 +37,7 @@ class AgentNode {
         opt_(opt),
         index_(opt.id - 1),
         name_("agent " + std::to_string(opt.id)),
-        timing_{spec.sigma_s, spec.delays.t_m_s, opt.realtime},
+        timing_(dds::MakeQosTiming(spec, opt.realtime)),
         participant_(settings, dds::AgentParticipantName(opt.id)),
         state_out_(participant_, dds::kStateTopic,
                    dds::MakeWriterQos(settings, dds::TopicKind::kState, timing_)),
@@ -45,9 +46,11 @@ class AgentNode {
     limits_.num_agents = spec.num_agents;
     limits_.tau_m = spec.tau_m();
     if (opt.use_netem) {
-      samples_in_.emplace(participant_, dds::kLinkSampleTopic,
-                          dds::MakeReaderQos(settings, dds::TopicKind::kLinkSample, timing_),
-                          "dst = %0", std::vector<std::string>{std::to_string(opt.id)});
+      samples_in_.emplace(
+          participant_, dds::kLinkSampleTopic,
+          dds::MakeReaderQos(settings, dds::TopicKind::kLinkSample, timing_),
+          dds::ContentFilter{
+              dds::kLinkDstExpression, {std::to_string(opt.id)}, dds::kLinkDstFilterClass});
     } else {
       states_in_.emplace(participant_, dds::kStateTopic,
                          dds::MakeReaderQos(settings, dds::TopicKind::kState, timing_));
@@ -108,13 +111,23 @@ class AgentNode {
     m.flags(flags);
     m.revision(mission_.revision());
     last_published_ = m;
-    state_out_.Write(m);
+    Write(m);
   }
 
   void Republish() {
     if (!last_published_) return;
     last_published_->source_time_ns(cli::NowRealtimeNs());
-    state_out_.Write(*last_published_);
+    Write(*last_published_);
+  }
+
+  // A state the middleware refuses is counted and logged (the 1st, 2nd, 4th, ... time).
+  void Write(const msg::AgentState& m) {
+    if (state_out_.Write(m)) return;
+    ++write_refused_;
+    if ((write_refused_ & (write_refused_ - 1)) == 0) {
+      cli::Log(name_, "DDS refused the state of step " + std::to_string(m.step()) + " (" +
+                          std::to_string(write_refused_) + " refused so far)");
+    }
   }
 
   bool IsNeighbour(int j) const {
@@ -157,6 +170,7 @@ class AgentNode {
       if (counters_[v] > 0) os << ", " << core::VerdictName(v) << ' ' << counters_[v];
     }
     os << ", stale drops (age > t_m) " << stale_drops_;
+    if (write_refused_ > 0) os << ", writes refused by DDS " << write_refused_;
     if (samples_in_) os << ", deadline misses " << samples_in_->deadline_misses();
     if (states_in_) os << ", deadline misses " << states_in_->deadline_misses();
     cli::Log(name_, os.str());
@@ -260,8 +274,9 @@ class AgentNode {
   void Absorb(std::int64_t k, std::map<int, Latest>* latest) {
     auto keep = [&](int src, std::int64_t step, std::int64_t src_time, const msg::AgentState& st) {
       // A neighbour's state of step k+1 can legitimately arrive before our tick k: not future.
+      // It is checked as a sample for step k (one of step k+1 is held for the next tick).
       const core::SampleVerdict v =
-          core::CheckSample(limits_, src, 0, std::min(step, k), k + 1, dds::FromMsg(st));
+          core::CheckSample(limits_, src, 0, std::min(step, k), k, dds::FromMsg(st));
       if (step > k + 1) {
         Count(core::SampleVerdict::kFuture);
         return;
@@ -332,12 +347,16 @@ class AgentNode {
       if (cli::StopRequested()) break;
       lateness_ns.push_back(static_cast<double>(cli::NowMonotonicNs() - due));
       Absorb(k, &latest);
-      const std::int64_t now_rt = cli::NowRealtimeNs();
+      // The age of a sample is taken at this step's due time, so our own wake-up lateness does not
+      // make a sample stale. The state of step s is produced at tick s-1, one period before it is
+      // due, and a neighbour's state used with delay tau is (tau + 1) sigma old: its delay is its
+      // age less that period. A sample whose delay exceeds t_m is dropped.
+      const std::int64_t due_rt = mission_.start_time_ns() + k * period_ns;
       std::vector<core::NeighbourSample> used;
       for (auto it = latest.begin(); it != latest.end();) {
         const Latest& l = it->second;
-        const double age_s = static_cast<double>(now_rt - l.source_time_ns) * 1e-9;
-        if (age_s > t_m || k - l.step > spec_.tau_m()) {
+        const double delay_s = static_cast<double>(due_rt - l.source_time_ns) * 1e-9 - sigma;
+        if (delay_s > t_m || k - l.step > spec_.tau_m()) {
           ++stale_drops_;  // the neighbour counts as down until a fresh sample arrives
           LogCounters(false);
           it = latest.erase(it);
@@ -374,8 +393,10 @@ class AgentNode {
       w.Key("late_ticks");  // woke more than one period late: a missed deadline
       w.Integer(std::count_if(lateness_ns.begin(), lateness_ns.end(),
                               [&](double v) { return v > static_cast<double>(period_ns); }));
-      w.Key("stale_drops");
+      w.Key("stale_drops");  // held samples that aged past t_m (or tau_m steps) before use
       w.Integer(static_cast<long long>(stale_drops_));
+      w.Key("stale_on_arrival");  // samples already more than tau_m steps old when they arrived
+      w.Integer(static_cast<long long>(counters_[core::SampleVerdict::kStale]));
       w.Key("rejected");
       w.Integer(static_cast<long long>(counters_.rejected()));
       w.EndObject();
@@ -405,7 +426,7 @@ class AgentNode {
   std::optional<msg::AgentState> last_published_;
   core::SampleLimits limits_;
   core::SampleCounters counters_;
-  std::uint64_t stale_drops_ = 0, logged_rejected_ = 0, logged_stale_ = 0;
+  std::uint64_t stale_drops_ = 0, logged_rejected_ = 0, logged_stale_ = 0, write_refused_ = 0;
   std::vector<int> last_neighbours_;
   std::uint64_t link_changes_ = 0;
   std::int64_t last_link_log_ns_ = 0;

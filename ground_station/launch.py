@@ -16,6 +16,7 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+MATCH_TIMEOUT_S = 60  # realtime: how long skein_ground waits for the mission readers to match
 
 
 def find_binary(build, name):
@@ -49,6 +50,8 @@ def main():
     ap.add_argument("--timeout", type=float, default=600.0, help="seconds before giving up")
     ap.add_argument("--kill-agent", type=int, help="test hook: kill -9 this agent id after --kill-after s")
     ap.add_argument("--kill-after", type=float, default=2.0)
+    ap.add_argument("--kill-at-step", type=int,
+                    help="test hook: kill the agent once netem's log reports this step instead (lockstep)")
     ap.add_argument("--extra-agent-args", default="", help="extra arguments for every agent")
     args = ap.parse_args()
 
@@ -100,19 +103,32 @@ def main():
     ground_out = open(summary_path, "w", encoding="utf-8")
     ground_log = open(os.path.join(logs, "ground.log"), "w", encoding="utf-8")
     ground = subprocess.Popen([find_binary(build, "skein_ground"), *common, "--db", db, "--mode", args.mode,
-                               "--json", "--timeout", str(args.timeout)], stdout=ground_out, stderr=ground_log)
+                               "--json", "--timeout", str(args.timeout),
+                               "--expect-readers", str(n if args.no_netem else n + 1),
+                               "--match-timeout", str(MATCH_TIMEOUT_S)],
+                              stdout=ground_out, stderr=ground_log)
 
     killed = False
+
+    def kill_due():
+        if args.kill_at_step is None:
+            return time.monotonic() - t0 > args.kill_after
+        try:
+            with open(os.path.join(logs, "netem.log"), encoding="utf-8") as f:
+                steps = [int(m.group(1)) for m in re.finditer(r"step (\d+)/", f.read())]
+        except OSError:
+            return False
+        return bool(steps) and max(steps) >= args.kill_at_step
     t0 = time.monotonic()
     rc = None
     try:
         while rc is None:
             rc = ground.poll()
-            if args.kill_agent and not killed and time.monotonic() - t0 > args.kill_after:
+            if args.kill_agent and not killed and kill_due():
                 procs[f"agent_{args.kill_agent}"][0].send_signal(signal.SIGKILL)
                 killed = True
                 print(f"skein_launch: killed agent {args.kill_agent} (test hook)", file=sys.stderr)
-            if time.monotonic() - t0 > args.timeout + 30:
+            if time.monotonic() - t0 > args.timeout + MATCH_TIMEOUT_S + 30:
                 ground.terminate()
             time.sleep(0.1)
     except KeyboardInterrupt:

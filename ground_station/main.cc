@@ -48,6 +48,7 @@ constexpr int kExitInterrupted = 130;
 
 constexpr const char* kDefaultQosPath = "config/qos.yaml";
 constexpr double kDefaultStartDelayS = 5.0;
+constexpr double kDefaultMatchTimeoutS = 60.0;
 constexpr double kDefaultStepTimeoutS = 2.0;
 // Realtime default timeout: start delay + mission duration + this margin [s].
 constexpr double kRealtimeTimeoutMarginS = 30.0;
@@ -184,6 +185,12 @@ std::vector<skein::cli::OptionSpec> RunOptions() {
           {"mode", "lockstep | realtime", true, "lockstep"},
           {"start-delay", "realtime: the mission starts this many seconds after publishing", true,
            "5"},
+          {"expect-readers",
+           "realtime: wait until this many mission readers (the agents, plus netem) have matched "
+           "before publishing, so the start time is not spent on discovery",
+           true, "N (the agents)"},
+          {"match-timeout",
+           "realtime: publish anyway after waiting this many seconds for the readers", true, "60"},
           {"step-timeout",
            "seconds to wait for a step's missing states; an agent silent this long after "
            "reporting counts as lost",
@@ -336,6 +343,8 @@ struct RunSettings {
   double start_delay_s = kDefaultStartDelayS;
   double step_timeout_s = kDefaultStepTimeoutS;
   double timeout_s = 0.0;  // 0: none
+  int expect_readers = 0;
+  double match_timeout_s = kDefaultMatchTimeoutS;
 };
 
 RunSettings ParseRunSettings(const skein::cli::Args& args, const core::SwarmSpec& spec) {
@@ -350,6 +359,10 @@ RunSettings ParseRunSettings(const skein::cli::Args& args, const core::SwarmSpec
   const double mission_s = static_cast<double>(spec.steps) * spec.sigma_s;
   r.timeout_s = args.GetDouble(
       "timeout", r.realtime ? r.start_delay_s + mission_s + kRealtimeTimeoutMarginS : 0.0);
+  r.expect_readers = static_cast<int>(args.GetInt("expect-readers", spec.num_agents));
+  r.match_timeout_s = args.GetDouble("match-timeout", kDefaultMatchTimeoutS);
+  if (r.expect_readers < 0) throw skein::cli::UsageError("--expect-readers must be >= 0");
+  if (!(r.match_timeout_s >= 0.0)) throw skein::cli::UsageError("--match-timeout must be >= 0");
   if (!(r.start_delay_s >= 0.0)) throw skein::cli::UsageError("--start-delay must be >= 0");
   if (!(r.step_timeout_s > 0.0)) throw skein::cli::UsageError("--step-timeout must be > 0");
   if (!(r.timeout_s >= 0.0)) throw skein::cli::UsageError("--timeout must be >= 0 (0: none)");
@@ -357,6 +370,35 @@ RunSettings ParseRunSettings(const skein::cli::Args& args, const core::SwarmSpec
 }
 
 enum class End { kFinished, kTimeout, kInterrupted };
+
+// Realtime: the start time is fixed when the mission is published, so publishing before the
+// agents have discovered us would spend the start delay on discovery (64 processes on 2 cores take
+// 20 s or more). Waits for the expected mission readers, reporting progress, then gives up
+// politely: the mission is durable, and late agents still get it.
+template <class MissionWriter>
+void WaitForReaders(const RunSettings& run, const MissionWriter& out) {
+  const double t0 = MonotonicNowS();
+  double last_report = t0;
+  while (out.matched() < run.expect_readers && !skein::cli::StopRequested()) {
+    const double now = MonotonicNowS();
+    if (now - t0 >= run.match_timeout_s) {
+      std::cerr << "skein_ground: only " << out.matched() << " of " << run.expect_readers
+                << " mission readers matched after " << run.match_timeout_s
+                << " s; publishing anyway\n";
+      return;
+    }
+    if (now - last_report >= 2.0) {
+      std::cerr << "skein_ground: waiting for mission readers: " << out.matched() << "/"
+                << run.expect_readers << '\n';
+      last_report = now;
+    }
+    skein::cli::SleepUntilMonotonic(skein::cli::NowMonotonicNs() + 50'000'000);
+  }
+  if (run.expect_readers > 0) {
+    std::cerr << "skein_ground: " << out.matched() << " mission readers matched after "
+              << MonotonicNowS() - t0 << " s\n";
+  }
+}
 
 // Records states and link statuses until the mission is over, the timeout passes or a stop is
 // requested; commits a batch whenever a step closes (and at least every kMaxBatchAgeS).
@@ -407,10 +449,10 @@ int RunGround(const skein::cli::Args& args) {
 
   skein::cli::InstallStopHandlers();
   dds::Participant participant(qos.settings, dds::kGroundParticipantName);
-  const dds::QosTiming timing{spec.sigma_s, spec.delays.t_m_s, run.realtime};
+  const dds::QosTiming timing = dds::MakeQosTiming(spec, run.realtime);
   // The recorder keeps late samples too: its readers are untimed (no LIFESPAN, which would drop
   // a state older than t_m before it is recorded, and no DEADLINE); they match timed writers.
-  const dds::QosTiming record_timing{spec.sigma_s, spec.delays.t_m_s, false};
+  const dds::QosTiming record_timing = dds::MakeQosTiming(spec, false);
   dds::Writer<msg::MissionPubSubType, msg::Mission> mission_out(
       participant, dds::kMissionTopic,
       dds::MakeWriterQos(qos.settings, dds::TopicKind::kMission, timing));
@@ -420,6 +462,8 @@ int RunGround(const skein::cli::Args& args) {
   dds::Reader<msg::LinkStatusPubSubType, msg::LinkStatus> links_in(
       participant, dds::kLinkStatusTopic,
       dds::MakeReaderQos(qos.settings, dds::TopicKind::kLinkStatus, record_timing));
+
+  if (run.realtime) WaitForReaders(run, mission_out);
 
   // The revision increases from run to run (seconds since the epoch), so agents that kept an
   // older mission recognise this one as newer. The mission is durable: late agents get it too.

@@ -44,7 +44,7 @@ class NetemNode {
             const NetemOptions& opt)
       : spec_(spec),
         opt_(opt),
-        timing_{spec.sigma_s, spec.delays.t_m_s, opt.realtime},
+        timing_(dds::MakeQosTiming(spec, opt.realtime)),
         drop_above_s_(spec.delays.t_m_s),
         participant_(settings, dds::kNetemParticipantName),
         state_in_(participant_, dds::kStateTopic,
@@ -252,6 +252,24 @@ class NetemNode {
     return ls;
   }
 
+  // Publishes one link sample. A write the middleware refuses (resource limits, a full reliable
+  // history) is counted and logged, never silently lost; in lockstep the receiver is then not
+  // told to wait for it.
+  bool Relay(const msg::LinkSample& sample) {
+    if (sample_out_.Write(sample)) {
+      ++relayed_;
+      return true;
+    }
+    ++write_refused_;
+    if ((write_refused_ & (write_refused_ - 1)) == 0) {  // the 1st, 2nd, 4th, ...: no flood
+      cli::Log(kName, "DDS refused the link sample " + std::to_string(sample.src()) + "->" +
+                          std::to_string(sample.dst()) + " of step " +
+                          std::to_string(sample.state().step()) + " (" +
+                          std::to_string(write_refused_) + " refused so far)");
+    }
+    return false;
+  }
+
   // ---- lockstep --------------------------------------------------------------------------------
   int RunLockstep() {
     if (!WaitForEndpoints()) return cli::StopRequested() ? 0 : 1;
@@ -273,9 +291,7 @@ class NetemNode {
           ++dropped_over_t_m_;
           continue;
         }
-        sample_out_.Write(ToSample(d, t, delay_s));
-        ++tick.expected_samples()[d.dst];
-        ++relayed_;
+        if (Relay(ToSample(d, t, delay_s))) ++tick.expected_samples()[d.dst];
       }
       status_out_.Write(dds::MakeLinkStatus(*topology_, r));
       for (int j = 0; j < spec_.num_agents; ++j) {
@@ -299,6 +315,7 @@ class NetemNode {
     }
     cli::Log(kName, "finished: " + std::to_string(relayed_) + " samples relayed, " +
                         std::to_string(dropped_over_t_m_) + " dropped over t_m, " +
+                        std::to_string(write_refused_) + " refused by DDS, " +
                         std::to_string(counters_.rejected()) + " states rejected");
     return 0;
   }
@@ -373,8 +390,7 @@ class NetemNode {
       }
       while (!queue.empty() && queue.top().due_rt_ns <= cli::NowRealtimeNs()) {
         lateness_ns.push_back(static_cast<double>(cli::NowRealtimeNs() - queue.top().due_rt_ns));
-        sample_out_.Write(queue.top().sample);
-        ++relayed_;
+        Relay(queue.top().sample);
         queue.pop();
       }
       const std::int64_t next_due = queue.empty() ? now_rt + 2'000'000 : queue.top().due_rt_ns;
@@ -387,8 +403,9 @@ class NetemNode {
     hold_lateness_ = cli::CalcPercentiles(lateness_ns);
     std::ostringstream os;
     os << "finished: " << relayed_ << " samples relayed (" << throughput_ << "/s), "
-       << dropped_over_t_m_ << " dropped over t_m; hold lateness p50 " << hold_lateness_.p50 / 1e3
-       << " us, p99 " << hold_lateness_.p99 / 1e3 << " us";
+       << dropped_over_t_m_ << " dropped over t_m, " << write_refused_
+       << " refused by DDS; hold lateness p50 " << hold_lateness_.p50 / 1e3 << " us, p99 "
+       << hold_lateness_.p99 / 1e3 << " us";
     cli::Log(kName, os.str());
     return 0;
   }
@@ -439,6 +456,8 @@ class NetemNode {
     w.Integer(static_cast<long long>(dropped_over_t_m_));
     w.Key("rejected");
     w.Integer(static_cast<long long>(counters_.rejected()));
+    w.Key("write_refused");
+    w.Integer(static_cast<long long>(write_refused_));
     w.Key("hold_lateness_p50_us");
     w.Number(hold_lateness_.p50 / 1e3);
     w.Key("hold_lateness_p99_us");
@@ -466,7 +485,7 @@ class NetemNode {
   msg::Mission mission_;
   core::SampleLimits limits_;
   core::SampleCounters counters_;
-  std::uint64_t relayed_ = 0, dropped_over_t_m_ = 0;
+  std::uint64_t relayed_ = 0, dropped_over_t_m_ = 0, write_refused_ = 0;
   double throughput_ = 0.0;
   cli::Percentiles hold_lateness_;
   std::int64_t rebuilt_at_ = 0, ge_next_ = 0;

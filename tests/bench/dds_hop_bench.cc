@@ -61,6 +61,7 @@
 #include "skein/config/qos.h"
 #include "skein/dds/convert.h"
 #include "skein/dds/endpoint.h"
+#include "skein/dds/link_dst_filter.h"
 #include "skein/dds/participant.h"
 #include "skein/dds/topics.h"
 #include "skeinPubSubTypes.h"
@@ -269,9 +270,11 @@ int RunSubscriber(const cli::Args& args, const config::DdsSettings& settings) {
   std::optional<StateReader> states;
   std::optional<SampleReader> samples;
   if (relay) {
-    samples.emplace(participant, dds::kLinkSampleTopic,
-                    dds::MakeReaderQos(settings, dds::TopicKind::kLinkSample, timing), "dst = %0",
-                    std::vector<std::string>{std::to_string(kSubscriberId)});
+    samples.emplace(
+        participant, dds::kLinkSampleTopic,
+        dds::MakeReaderQos(settings, dds::TopicKind::kLinkSample, timing),
+        dds::ContentFilter{
+            dds::kLinkDstExpression, {std::to_string(kSubscriberId)}, dds::kLinkDstFilterClass});
     // Ready once netem's link-sample writer has matched, so no sample is written before it.
     if (!WaitUntil(kMatchTimeoutS, [&] { return samples->matched() >= 1; })) {
       cli::Log("sub", "netem's link-sample writer never matched");
@@ -326,7 +329,7 @@ int RunMission(const cli::Args& args, const config::DdsSettings& settings) {
   const auto expect = args.GetInt("expect-readers", spec.num_agents + 1);
   const double match_timeout_s = args.GetDouble("match-timeout", 60.0);
   const double start_delay_s = args.GetDouble("start-delay", 2.0);
-  const dds::QosTiming timing{spec.sigma_s, spec.delays.t_m_s, true};
+  const dds::QosTiming timing = dds::MakeQosTiming(spec, true);
   dds::Participant participant(settings, dds::kGroundParticipantName);
   MissionWriter out(participant, dds::kMissionTopic,
                     dds::MakeWriterQos(settings, dds::TopicKind::kMission, timing));

@@ -9,6 +9,7 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include "skein/dds/link_dst_filter.h"
 #include "skeinTypeObject.h"
 
 namespace skein::dds {
@@ -110,6 +111,13 @@ Participant::Participant(const config::DdsSettings& settings, const std::string&
                              std::to_string(settings.domain_id));
   }
   listener_->Add(participant_->guid().guidPrefix, name);
+  // Every participant has the link-sample filter: agents create their ContentFilteredTopic with
+  // it, and netem's writer can then evaluate it itself and send each reader only its samples.
+  if (participant_->register_content_filter_factory(kLinkDstFilterClass, &LinkDstFilterFactory()) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error(std::string("cannot register the DDS content filter ") +
+                             kLinkDstFilterClass);
+  }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {

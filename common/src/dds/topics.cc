@@ -1,5 +1,9 @@
 #include "skein/dds/topics.h"
 
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+
 namespace skein::dds {
 namespace fdds = eprosima::fastdds::dds;
 
@@ -44,6 +48,10 @@ void Apply(const config::TopicQos& q, Qos* qos) {
 template <class Qos>
 Qos Make(Qos qos, const config::DdsSettings& s, TopicKind kind, const QosTiming& timing) {
   Apply(Pick(s, kind), &qos);
+  const ResourceLimits limits = CalcResourceLimits(Pick(s, kind), KeyedCount(kind, timing));
+  qos.resource_limits().max_instances = limits.max_instances;
+  qos.resource_limits().max_samples_per_instance = limits.max_samples_per_instance;
+  qos.resource_limits().max_samples = limits.max_samples;
   // Data sharing would bypass the configured transports; keep every sample on the wire we chose.
   qos.data_sharing().off();
   if (IsTimed(kind, timing)) {
@@ -56,9 +64,51 @@ Qos Make(Qos qos, const config::DdsSettings& s, TopicKind kind, const QosTiming&
 
 }  // namespace
 
+int KeyedCount(TopicKind kind, const QosTiming& t) {
+  switch (kind) {
+    case TopicKind::kState:
+      return t.agents;
+    case TopicKind::kLinkSample:
+      return t.channels;
+    default:
+      return 1;
+  }
+}
+
+ResourceLimits CalcResourceLimits(const config::TopicQos& q, int keyed_count) {
+  constexpr int kKeepAllPerInstance = 400;
+  ResourceLimits r;
+  r.max_samples_per_instance = q.keep_all ? kKeepAllPerInstance : q.history_depth;
+  if (keyed_count <= 0) return r;  // instances and samples unlimited
+  const std::int64_t instances = 2 * static_cast<std::int64_t>(keyed_count) + 8;
+  const std::int64_t samples = instances * r.max_samples_per_instance;
+  constexpr std::int64_t kMax = std::numeric_limits<std::int32_t>::max();
+  r.max_instances = static_cast<int>(std::min(instances, kMax));
+  r.max_samples = static_cast<int>(std::min(samples, kMax));
+  return r;
+}
+
+QosTiming MakeQosTiming(const core::SwarmSpec& spec, bool timed) {
+  QosTiming t;
+  t.sigma_s = spec.sigma_s;
+  t.t_m_s = spec.delays.t_m_s;
+  t.timed = timed;
+  t.agents = spec.num_agents;
+  t.channels = spec.num_agents * (spec.num_agents - 1);
+  return t;
+}
+
 fdds::DataWriterQos MakeWriterQos(const config::DdsSettings& s, TopicKind kind,
                                   const QosTiming& timing) {
-  return Make(fdds::DATAWRITER_QOS_DEFAULT, s, kind, timing);
+  fdds::DataWriterQos qos = Make(fdds::DATAWRITER_QOS_DEFAULT, s, kind, timing);
+  if (kind == TopicKind::kLinkSample) {
+    // Writer-side filtering of the agents' ContentFilteredTopics happens for at most this many
+    // readers (Fast DDS's default is 32); beyond it every sample goes to every reader.
+    qos.writer_resource_limits().reader_filters_allocation.maximum =
+        timing.agents > 0 ? static_cast<std::size_t>(timing.agents) + 8
+                          : std::numeric_limits<std::size_t>::max();
+  }
+  return qos;
 }
 
 fdds::DataReaderQos MakeReaderQos(const config::DdsSettings& s, TopicKind kind,

@@ -66,23 +66,35 @@ struct Received {
   std::int64_t reception_timestamp_ns = 0;
 };
 
-/// Reads samples of type T into a queue. With `filter` non-empty, reads through a
-/// ContentFilteredTopic (e.g. "dst = %0" with parameters {"3"}).
+/// A ContentFilteredTopic to read through: an expression, its parameters, and the filter class
+/// (empty: Fast DDS's default DDSSQL).
+struct ContentFilter {
+  std::string expression;
+  std::vector<std::string> parameters;
+  std::string filter_class;
+};
+
+/// Reads samples of type T into a queue, optionally through a ContentFilteredTopic.
 template <class PubSub, class T>
 class Reader {
  public:
   Reader(Participant& p, const std::string& topic, const eprosima::fastdds::dds::DataReaderQos& qos,
-         const std::string& filter = "", const std::vector<std::string>& params = {})
+         const ContentFilter& filter = {})
       : participant_(p), listener_(this) {
     namespace fdds = eprosima::fastdds::dds;
     fdds::Topic* t = p.GetTopic(topic, fdds::TypeSupport(new PubSub()));
     fdds::TopicDescription* desc = t;
-    if (!filter.empty()) {
+    if (!filter.expression.empty()) {
       std::string name = topic + "/filtered";
-      for (const auto& s : params) name += "_" + s;
-      filtered_ = p.get()->create_contentfilteredtopic(name, t, filter, params);
-      if (filtered_ == nullptr)
-        throw std::runtime_error("cannot create filter '" + filter + "' on " + topic);
+      for (const auto& s : filter.parameters) name += "_" + s;
+      filtered_ =
+          filter.filter_class.empty()
+              ? p.get()->create_contentfilteredtopic(name, t, filter.expression, filter.parameters)
+              : p.get()->create_contentfilteredtopic(name, t, filter.expression, filter.parameters,
+                                                     filter.filter_class.c_str());
+      if (filtered_ == nullptr) {
+        throw std::runtime_error("cannot create filter '" + filter.expression + "' on " + topic);
+      }
       desc = filtered_;
     }
     fdds::StatusMask mask = fdds::StatusMask::data_available();

@@ -7,6 +7,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include "skein/config/qos.h"
+#include "skein/core/swarm_spec.h"
 
 namespace skein::dds {
 
@@ -20,14 +21,39 @@ constexpr const char* kNetemConfigTopic = "skein/netem_config";
 /// The topics whose QoS the settings describe.
 enum class TopicKind { kState, kLinkSample, kLinkStatus, kMission, kClock, kNetemConfig };
 
-/// Timing inputs of the QoS: DEADLINE = deadline_factor * sigma and LIFESPAN = t_m on the state
-/// and link-sample topics when `timed` (realtime mode). In lockstep the step is logical time, so
-/// neither is set (a slow step must not drop or expire a sample).
+/// The swarm-dependent inputs of the QoS.
+/// Timing: DEADLINE = deadline_factor * sigma and LIFESPAN = t_m on the state and link-sample
+/// topics when `timed` (realtime mode). In lockstep the step is logical time, so neither is set (a
+/// slow step must not drop or expire a sample).
+/// Size: the keyed topics' RESOURCE_LIMITS are sized from the number of agents (state, keyed by
+/// id) and of directed channels (link samples, keyed by src and dst); 0 means not known, and then
+/// the instances are unlimited.
 struct QosTiming {
   double sigma_s = 0.2;
   double t_m_s = 0.4;
   bool timed = true;
+  int agents = 0;
+  int channels = 0;
 };
+
+/// RESOURCE_LIMITS of one topic. Fast DDS 2.9's defaults cap a keyed topic at 10 instances, so an
+/// 11th agent's samples were refused without a word. A keyed topic gets 2 * count + 8 instances:
+/// every real one, with room to spare for samples with unknown keys, which the processes reject
+/// only after DDS has stored them. KEEP_LAST(depth) keeps depth samples per instance; KEEP_ALL
+/// keeps up to 400 (Fast DDS's default). max_samples = instances * per-instance (0: unlimited).
+struct ResourceLimits {
+  int max_instances = 0;
+  int max_samples_per_instance = 0;
+  int max_samples = 0;
+};
+ResourceLimits CalcResourceLimits(const config::TopicQos& q, int keyed_count);
+
+/// The inputs for a swarm: its sigma and t_m, N agents, and N (N - 1) channels, every directed
+/// pair, since netem's link list can grow at run time beyond the base graph.
+QosTiming MakeQosTiming(const core::SwarmSpec& spec, bool timed);
+
+/// The keyed-instance count of a topic for the given swarm size (1 for the unkeyed topics).
+int KeyedCount(TopicKind kind, const QosTiming& t);
 
 eprosima::fastdds::dds::DataWriterQos MakeWriterQos(const config::DdsSettings& s, TopicKind kind,
                                                     const QosTiming& timing);
