@@ -324,6 +324,15 @@ class AgentNode {
   }
 
   int RunRealtime() {
+    if (opt_.rt_priority > 0) {
+      // Only this thread: the DDS threads, created with the participant, keep the normal policy.
+      const std::string err = cli::SetThreadRealtimePriority(opt_.rt_priority);
+      if (!err.empty()) {
+        cli::Log(name_, "--rt-priority: " + err);
+        return 2;
+      }
+      cli::Log(name_, "control loop under SCHED_FIFO priority " + std::to_string(opt_.rt_priority));
+    }
     const std::int64_t steps = mission_.num_steps();
     const double sigma = spec_.sigma_s;
     const double t_m = spec_.delays.t_m_s;
@@ -336,21 +345,27 @@ class AgentNode {
     const std::int64_t offset = cli::NowRealtimeNs() - cli::NowMonotonicNs();
     const std::int64_t start_mono = mission_.start_time_ns() - offset;
     const auto period_ns = static_cast<std::int64_t>(std::llround(sigma * kNsPerS));
+    // Tick phase: agent i ticks phase_i after the nominal instant start + k sigma, so that N agents
+    // sharing a few cores do not all wake at once. A state is still published within one period of
+    // its step's nominal instant (phase < sigma / 2 leaves half a period for the hop), and ages are
+    // taken from the nominal instant, so the phase never makes a sample look fresher than it is.
+    const auto phase_ns =
+        static_cast<std::int64_t>(std::llround(opt_.tick_phase * sigma * kNsPerS));
     Publish(0, controller_->state(), {0, 0, 0}, -1,
             msg::kStateFlagInitial | msg::kStateFlagRunning);
     std::map<int, Latest> latest;
     std::vector<double> lateness_ns;
     while (!cli::StopRequested() && controller_->step() < steps) {
       const std::int64_t k = controller_->step();
-      const std::int64_t due = start_mono + k * period_ns;
+      const std::int64_t due = start_mono + k * period_ns + phase_ns;
       cli::SleepUntilMonotonic(due);
       if (cli::StopRequested()) break;
       lateness_ns.push_back(static_cast<double>(cli::NowMonotonicNs() - due));
       Absorb(k, &latest);
-      // The age of a sample is taken at this step's due time, so our own wake-up lateness does not
-      // make a sample stale. The state of step s is produced at tick s-1, one period before it is
-      // due, and a neighbour's state used with delay tau is (tau + 1) sigma old: its delay is its
-      // age less that period. A sample whose delay exceeds t_m is dropped.
+      // The age of a sample is taken at this step's nominal instant, so our own wake-up lateness
+      // and tick phase do not make a sample stale. The state of step s is produced at tick s-1, one
+      // period before it is due, and a neighbour's state used with delay tau is (tau + 1) sigma
+      // old: its delay is its age less that period. A sample whose delay exceeds t_m is dropped.
       const std::int64_t due_rt = mission_.start_time_ns() + k * period_ns;
       std::vector<core::NeighbourSample> used;
       for (auto it = latest.begin(); it != latest.end();) {

@@ -17,6 +17,8 @@ struct AgentOptions {
   double mission_timeout_s = 60.0;
   double sample_timeout_s = 10.0;  ///< lockstep: how long to wait for a step's samples
   std::string stats_json;          ///< realtime: write loop-jitter statistics here
+  int rt_priority = 0;             ///< realtime: SCHED_FIFO priority of the control loop (0: off)
+  double tick_phase = 0.0;         ///< realtime: tick this fraction of sigma late, in [0, 0.5)
 };
 
 /// Runs the agent until the mission ends or SIGINT/SIGTERM. @returns the process exit code.

@@ -21,6 +21,14 @@ std::vector<skein::cli::OptionSpec> Options() {
                 false, ""},
                {"mission-timeout", "seconds to wait for the mission", true, "60"},
                {"stats-json", "realtime: write loop-jitter statistics to this file", true, ""},
+               {"tick-phase",
+                "realtime: tick this fraction of sigma after the nominal instant, in [0, 0.5), so "
+                "agents on shared cores do not all wake at once",
+                true, "(id - 1) / N * 0.5"},
+               {"rt-priority",
+                "realtime: run the control loop under SCHED_FIFO at this priority (1..99; needs "
+                "CAP_SYS_NICE); the DDS threads keep the normal scheduler",
+                true, "0 = off"},
                {"force", "run even if the gains are not delay-free stable", false, ""},
            });
   return o;
@@ -53,6 +61,15 @@ int main(int argc, char** argv) {
     if (!opt.use_netem && !opt.realtime) throw cli::UsageError("--no-netem needs --mode realtime");
     opt.mission_timeout_s = args.GetDouble("mission-timeout", 60.0);
     opt.stats_json = args.GetOr("stats-json", "");
+    opt.tick_phase =
+        args.GetDouble("tick-phase", 0.5 * (opt.id - 1) / static_cast<double>(spec.num_agents));
+    if (!(opt.tick_phase >= 0.0 && opt.tick_phase < 0.5)) {
+      throw cli::UsageError("--tick-phase must be in [0, 0.5)");
+    }
+    opt.rt_priority = static_cast<int>(args.GetInt("rt-priority", 0));
+    if (opt.rt_priority < 0 || opt.rt_priority > 99) {
+      throw cli::UsageError("--rt-priority must be in 0..99 (0 = off)");
+    }
     const core::DelayFreeVerdict verdict = core::CheckDelayFreeStability(spec);
     if (!verdict.stable) {
       std::cerr << "skein_agent: gains not stable without delay: " << verdict.reason << '\n';

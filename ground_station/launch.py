@@ -50,6 +50,8 @@ def main():
     ap.add_argument("--timeout", type=float, default=600.0, help="seconds before giving up")
     ap.add_argument("--kill-agent", type=int, help="test hook: kill -9 this agent id after --kill-after s")
     ap.add_argument("--kill-after", type=float, default=2.0)
+    ap.add_argument("--rt-priority", type=int, default=0,
+                    help="realtime: SCHED_FIFO priority for the agents' and netem's loops (needs CAP_SYS_NICE)")
     ap.add_argument("--kill-at-step", type=int,
                     help="test hook: kill the agent once netem's log reports this step instead (lockstep)")
     ap.add_argument("--extra-agent-args", default="", help="extra arguments for every agent")
@@ -88,12 +90,13 @@ def main():
 
     print(f"skein_launch: {n} agents, mode {args.mode}{', no netem' if args.no_netem else ''}; logs in {logs}",
           file=sys.stderr)
+    rt = ["--rt-priority", str(args.rt_priority)] if args.rt_priority and args.mode == "realtime" else []
     if not args.no_netem:
-        start("netem", [find_binary(build, "skein_netem"), *common, "--mode", args.mode,
+        start("netem", [find_binary(build, "skein_netem"), *common, "--mode", args.mode, *rt,
                         "--stats-json", os.path.join(out, "netem_stats.json")])
     for i in range(1, n + 1):
         extra = args.extra_agent_args.split() if args.extra_agent_args else []
-        argv = [find_binary(build, "skein_agent"), *common, "--id", str(i), "--mode", args.mode, *extra]
+        argv = [find_binary(build, "skein_agent"), *common, "--id", str(i), "--mode", args.mode, *rt, *extra]
         if args.no_netem:
             argv.append("--no-netem")
         if args.mode == "realtime":

@@ -16,6 +16,7 @@ struct NetemOptions {
   double startup_timeout_s = 60.0;  ///< wait for every agent's first state
   double agent_timeout_s = 3.0;     ///< lockstep: a live agent silent this long is presumed dead
   std::string stats_json;           ///< write throughput/latency statistics here
+  int rt_priority = 0;              ///< realtime: SCHED_FIFO priority of the relay loop (0: off)
 };
 
 int RunNetem(const core::SwarmSpec& spec, const config::DdsSettings& dds, const NetemOptions& opt);

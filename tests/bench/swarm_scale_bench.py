@@ -349,6 +349,7 @@ def run_config(args, n, rate_hz, index, work):
     launcher = args.launcher
     result["launcher"] = launcher
     result["sched_fifo_priority"] = args.chrt if launcher == "own" else 0
+    result["loop_rt_priority"] = args.rt_priority
     with open("/proc/loadavg", encoding="ascii") as f:
         result["loadavg_before"] = f.read().split()[:3]
     run = Run()
@@ -359,19 +360,21 @@ def run_config(args, n, rate_hz, index, work):
     try:
         if launcher == "launch":
             p = run.start("launcher", [sys.executable, LAUNCH, *common, "--build", build, "--mode", "realtime",
-                                       "--out", out, "--timeout", str(budget_s)],
+                                       "--out", out, "--timeout", str(budget_s),
+                                       *(["--rt-priority", str(args.rt_priority)] if args.rt_priority else [])],
                           os.path.join(logs, "launcher.log"), stdout_path=os.path.join(out, "summary.json"))
             waiters = [p]
         else:
             rt = ["chrt", "-f", str(args.chrt)] if args.chrt else []
-            run.start("netem", [*rt, os.path.join(build, "skein_netem"), *common, "--mode", "realtime",
+            loop_rt = ["--rt-priority", str(args.rt_priority)] if args.rt_priority else []
+            run.start("netem", [*rt, os.path.join(build, "skein_netem"), *common, "--mode", "realtime", *loop_rt,
                                 "--startup-timeout", str(args.startup_s + START_DELAY_S + 5),
                                 "--stats-json", os.path.join(out, "netem_stats.json")],
                       os.path.join(logs, "netem.log"))
             waiters = []
             for i in range(1, n + 1):
                 waiters.append(run.start(f"agent_{i}", [
-                    *rt, os.path.join(build, "skein_agent"), *common, "--id", str(i), "--mode", "realtime",
+                    *rt, os.path.join(build, "skein_agent"), *common, "--id", str(i), "--mode", "realtime", *loop_rt,
                     "--mission-timeout", str(args.startup_s + START_DELAY_S + 5),
                     "--stats-json", os.path.join(out, f"agent_{i}_stats.json")],
                     os.path.join(logs, f"agent_{i}.log")))
@@ -523,7 +526,8 @@ def fmt(v, spec=".1f"):
 def print_config(r):
     print(f"\n== {r['name']}: ring of {r['num_agents']}, sigma {r['sigma_s']:g} s, t_m {r['t_m_s']:g} s, "
           f"p {r['p']}, {r['steps']} steps ({r['flight_s']:.0f} s), launcher {r.get('launcher', '-')}"
-          f"{', SCHED_FIFO ' + str(r['sched_fifo_priority']) if r.get('sched_fifo_priority') else ''}, "
+          f"{', SCHED_FIFO ' + str(r['sched_fifo_priority']) if r.get('sched_fifo_priority') else ''}"
+          f"{', loop threads SCHED_FIFO ' + str(r['loop_rt_priority']) if r.get('loop_rt_priority') else ''}, "
           f"wall {r.get('wall_s', 0):.0f} s ==")
     print(f"gains: {r.get('gain_check', '-')}; load average before/after: "
           f"{' '.join(r.get('loadavg_before', []))} / {' '.join(r.get('loadavg_after', []))}")
@@ -610,6 +614,8 @@ def main():
     ap.add_argument("--domain", type=int, default=90, help="DDS domain of the first configuration (+1 each)")
     ap.add_argument("--k1", type=float, default=1.0, help="gain on the position error [1/s^2]")
     ap.add_argument("--k2", type=float, default=1.5, help="gain on the velocity error [1/s]")
+    ap.add_argument("--rt-priority", type=int, default=0,
+                    help="SCHED_FIFO priority for the agents' and netem's loop threads only (--rt-priority)")
     ap.add_argument("--chrt", type=int, default=0,
                     help="own launcher: run netem and the agents under SCHED_FIFO at this priority (chrt -f)")
     ap.add_argument("--json", help="write all results as JSON to this file")

@@ -5,8 +5,12 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <iostream>
+
+#include <pthread.h>
+#include <sched.h>
 
 namespace skein::cli {
 namespace {
@@ -46,6 +50,18 @@ void SleepUntilMonotonic(std::int64_t deadline_ns) {
     const int rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
     if (rc != EINTR) return;
   }
+}
+
+std::string SetThreadRealtimePriority(int priority) {
+  if (priority < 1 || priority > 99) return "priority must be in 1..99";
+  sched_param param{};
+  param.sched_priority = priority;
+  const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+  if (rc != 0) {
+    return std::string("cannot set SCHED_FIFO priority ") + std::to_string(priority) + ": " +
+           std::strerror(rc) + (rc == EPERM ? " (needs root or CAP_SYS_NICE)" : "");
+  }
+  return "";
 }
 
 void Log(const std::string& process, const std::string& message) {

@@ -23,6 +23,11 @@ std::int64_t NowMonotonicNs();
 /// a stop is requested.
 void SleepUntilMonotonic(std::int64_t deadline_ns);
 
+/// Puts the calling thread (only it: threads it creates later inherit the policy, threads that
+/// exist keep theirs) under SCHED_FIFO at `priority` (1..99), so a periodic loop preempts the
+/// middleware's threads. @returns an empty string, or why it failed (e.g. no CAP_SYS_NICE).
+std::string SetThreadRealtimePriority(int priority);
+
 /// One log line on stderr: "<t> <process>: <message>", t in seconds since the process started.
 void Log(const std::string& process, const std::string& message);
 
