@@ -22,9 +22,10 @@ std::vector<skein::cli::OptionSpec> Options() {
                {"mission-timeout", "seconds to wait for the mission", true, "60"},
                {"stats-json", "realtime: write loop-jitter statistics to this file", true, ""},
                {"tick-phase",
-                "realtime: tick this fraction of sigma after the nominal instant, in [0, 0.5), so "
-                "agents on shared cores do not all wake at once",
-                true, "(id - 1) / N * 0.5"},
+                "realtime: tick this fraction of sigma after the nominal instant, in [0, 0.5); "
+                "'spread' gives agent i (i - 1) / N * 0.5, so agents on shared cores do not all "
+                "wake at once",
+                true, "0"},
                {"rt-priority",
                 "realtime: run the control loop under SCHED_FIFO at this priority (1..99; needs "
                 "CAP_SYS_NICE); the DDS threads keep the normal scheduler",
@@ -61,8 +62,9 @@ int main(int argc, char** argv) {
     if (!opt.use_netem && !opt.realtime) throw cli::UsageError("--no-netem needs --mode realtime");
     opt.mission_timeout_s = args.GetDouble("mission-timeout", 60.0);
     opt.stats_json = args.GetOr("stats-json", "");
-    opt.tick_phase =
-        args.GetDouble("tick-phase", 0.5 * (opt.id - 1) / static_cast<double>(spec.num_agents));
+    const std::string phase = args.GetOr("tick-phase", "0");
+    opt.tick_phase = phase == "spread" ? 0.5 * (opt.id - 1) / static_cast<double>(spec.num_agents)
+                                       : args.GetDouble("tick-phase", 0.0);
     if (!(opt.tick_phase >= 0.0 && opt.tick_phase < 0.5)) {
       throw cli::UsageError("--tick-phase must be in [0, 0.5)");
     }

@@ -50,6 +50,8 @@ def main():
     ap.add_argument("--timeout", type=float, default=600.0, help="seconds before giving up")
     ap.add_argument("--kill-agent", type=int, help="test hook: kill -9 this agent id after --kill-after s")
     ap.add_argument("--kill-after", type=float, default=2.0)
+    ap.add_argument("--spread-ticks", action="store_true",
+                    help="realtime: stagger the agents' ticks over half a period (skein_agent --tick-phase spread)")
     ap.add_argument("--rt-priority", type=int, default=0,
                     help="realtime: SCHED_FIFO priority for the agents' and netem's loops (needs CAP_SYS_NICE)")
     ap.add_argument("--kill-at-step", type=int,
@@ -99,6 +101,8 @@ def main():
         argv = [find_binary(build, "skein_agent"), *common, "--id", str(i), "--mode", args.mode, *rt, *extra]
         if args.no_netem:
             argv.append("--no-netem")
+        if args.spread_ticks and args.mode == "realtime":
+            argv += ["--tick-phase", "spread"]
         if args.mode == "realtime":
             argv += ["--stats-json", os.path.join(out, f"agent_{i}_stats.json")]
         start(f"agent_{i}", argv)

@@ -350,6 +350,7 @@ def run_config(args, n, rate_hz, index, work):
     result["launcher"] = launcher
     result["sched_fifo_priority"] = args.chrt if launcher == "own" else 0
     result["loop_rt_priority"] = args.rt_priority
+    result["spread_ticks"] = args.spread_ticks
     with open("/proc/loadavg", encoding="ascii") as f:
         result["loadavg_before"] = f.read().split()[:3]
     run = Run()
@@ -361,12 +362,14 @@ def run_config(args, n, rate_hz, index, work):
         if launcher == "launch":
             p = run.start("launcher", [sys.executable, LAUNCH, *common, "--build", build, "--mode", "realtime",
                                        "--out", out, "--timeout", str(budget_s),
-                                       *(["--rt-priority", str(args.rt_priority)] if args.rt_priority else [])],
+                                       *(["--rt-priority", str(args.rt_priority)] if args.rt_priority else []),
+                                       *(["--spread-ticks"] if args.spread_ticks else [])],
                           os.path.join(logs, "launcher.log"), stdout_path=os.path.join(out, "summary.json"))
             waiters = [p]
         else:
             rt = ["chrt", "-f", str(args.chrt)] if args.chrt else []
             loop_rt = ["--rt-priority", str(args.rt_priority)] if args.rt_priority else []
+            phase = ["--tick-phase", "spread"] if args.spread_ticks else []
             run.start("netem", [*rt, os.path.join(build, "skein_netem"), *common, "--mode", "realtime", *loop_rt,
                                 "--startup-timeout", str(args.startup_s + START_DELAY_S + 5),
                                 "--stats-json", os.path.join(out, "netem_stats.json")],
@@ -374,7 +377,7 @@ def run_config(args, n, rate_hz, index, work):
             waiters = []
             for i in range(1, n + 1):
                 waiters.append(run.start(f"agent_{i}", [
-                    *rt, os.path.join(build, "skein_agent"), *common, "--id", str(i), "--mode", "realtime", *loop_rt,
+                    *rt, os.path.join(build, "skein_agent"), *common, "--id", str(i), "--mode", "realtime", *loop_rt, *phase,
                     "--mission-timeout", str(args.startup_s + START_DELAY_S + 5),
                     "--stats-json", os.path.join(out, f"agent_{i}_stats.json")],
                     os.path.join(logs, f"agent_{i}.log")))
@@ -527,7 +530,8 @@ def print_config(r):
     print(f"\n== {r['name']}: ring of {r['num_agents']}, sigma {r['sigma_s']:g} s, t_m {r['t_m_s']:g} s, "
           f"p {r['p']}, {r['steps']} steps ({r['flight_s']:.0f} s), launcher {r.get('launcher', '-')}"
           f"{', SCHED_FIFO ' + str(r['sched_fifo_priority']) if r.get('sched_fifo_priority') else ''}"
-          f"{', loop threads SCHED_FIFO ' + str(r['loop_rt_priority']) if r.get('loop_rt_priority') else ''}, "
+          f"{', loop threads SCHED_FIFO ' + str(r['loop_rt_priority']) if r.get('loop_rt_priority') else ''}"
+          f"{', ticks spread' if r.get('spread_ticks') else ''}, "
           f"wall {r.get('wall_s', 0):.0f} s ==")
     print(f"gains: {r.get('gain_check', '-')}; load average before/after: "
           f"{' '.join(r.get('loadavg_before', []))} / {' '.join(r.get('loadavg_after', []))}")
@@ -614,6 +618,8 @@ def main():
     ap.add_argument("--domain", type=int, default=90, help="DDS domain of the first configuration (+1 each)")
     ap.add_argument("--k1", type=float, default=1.0, help="gain on the position error [1/s^2]")
     ap.add_argument("--k2", type=float, default=1.5, help="gain on the velocity error [1/s]")
+    ap.add_argument("--spread-ticks", action="store_true",
+                    help="stagger the agents' ticks over half a period (skein_agent --tick-phase spread)")
     ap.add_argument("--rt-priority", type=int, default=0,
                     help="SCHED_FIFO priority for the agents' and netem's loop threads only (--rt-priority)")
     ap.add_argument("--chrt", type=int, default=0,
