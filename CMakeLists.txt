@@ -21,6 +21,9 @@ target_compile_options(skein_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
 if(SKEIN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12 with -fsanitize=address and optimisation reports false -Wmaybe-uninitialized inside
+  # libstdc++ (<regex>'s std::function moves); the optimised build keeps the warning.
+  target_compile_options(skein_warnings INTERFACE -Wno-maybe-uninitialized)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
