@@ -324,15 +324,8 @@ class AgentNode {
   }
 
   int RunRealtime() {
-    if (opt_.rt_priority > 0) {
-      // Only this thread: the DDS threads, created with the participant, keep the normal policy.
-      const std::string err = cli::SetThreadRealtimePriority(opt_.rt_priority);
-      if (!err.empty()) {
-        cli::Log(name_, "--rt-priority: " + err);
-        return 2;
-      }
-      cli::Log(name_, "control loop under SCHED_FIFO priority " + std::to_string(opt_.rt_priority));
-    }
+    // Only this thread: the DDS threads, created with the participant, keep the normal policy.
+    if (!cli::UseRealtimePriority(name_, "control loop", opt_.rt_priority)) return 2;
     const std::int64_t steps = mission_.num_steps();
     const double sigma = spec_.sigma_s;
     const double t_m = spec_.delays.t_m_s;

@@ -359,14 +359,7 @@ class NetemNode {
   };
 
   int RunRealtime() {
-    if (opt_.rt_priority > 0) {
-      const std::string err = cli::SetThreadRealtimePriority(opt_.rt_priority);
-      if (!err.empty()) {
-        cli::Log(kName, "--rt-priority: " + err);
-        return 2;
-      }
-      cli::Log(kName, "relay loop under SCHED_FIFO priority " + std::to_string(opt_.rt_priority));
-    }
+    if (!cli::UseRealtimePriority(kName, "relay loop", opt_.rt_priority)) return 2;
     const std::int64_t steps = mission_.num_steps();
     const auto period = static_cast<std::int64_t>(std::llround(spec_.sigma_s * kNsPerS));
     const std::int64_t end_rt = mission_.start_time_ns() + (steps + spec_.tau_m() + 4) * period;

@@ -64,6 +64,17 @@ std::string SetThreadRealtimePriority(int priority) {
   return "";
 }
 
+bool UseRealtimePriority(const std::string& process, const std::string& loop, int priority) {
+  if (priority == 0) return true;
+  const std::string err = SetThreadRealtimePriority(priority);
+  if (!err.empty()) {
+    Log(process, "--rt-priority: " + err);
+    return false;
+  }
+  Log(process, loop + " under SCHED_FIFO priority " + std::to_string(priority));
+  return true;
+}
+
 void Log(const std::string& process, const std::string& message) {
   char prefix[64];
   std::snprintf(prefix, sizeof prefix, "%9.3f ",

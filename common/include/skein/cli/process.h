@@ -27,6 +27,9 @@ void SleepUntilMonotonic(std::int64_t deadline_ns);
 /// exist keep theirs) under SCHED_FIFO at `priority` (1..99), so a periodic loop preempts the
 /// middleware's threads. @returns an empty string, or why it failed (e.g. no CAP_SYS_NICE).
 std::string SetThreadRealtimePriority(int priority);
+/// SetThreadRealtimePriority for a process's `loop` thread, logged under `process` either way;
+/// priority 0 does nothing. @returns false if the priority could not be set.
+bool UseRealtimePriority(const std::string& process, const std::string& loop, int priority);
 
 /// One log line on stderr: "<t> <process>: <message>", t in seconds since the process started.
 void Log(const std::string& process, const std::string& message);
