@@ -539,7 +539,7 @@ def print_config(r):
         print(f"discovery: {r['mission_readers_matched']}/{r['num_agents'] + 1} mission readers matched after "
               f"{r['discovery_s']:.1f} s (mission published then, start {START_DELAY_S:g} s later)")
     a = r.get("agents")
-    if a and "ticks" in a:
+    if a and a.get("ticks"):  # no ticks (e.g. the mission never started): nothing to print
         print(f"deadline misses: {a['late_ticks']} of {a['ticks']} ticks = {a['deadline_miss_pct']:.3f} %"
               f"   (agents reporting {a['reported']}/{r['num_agents']})")
         print(f"loop jitter [us]: p50 {a['jitter_p50_us_median']:.0f} (median agent), "
