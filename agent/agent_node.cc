@@ -1,6 +1,7 @@
 #include "agent_node.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -124,7 +125,7 @@ class AgentNode {
   void Write(const msg::AgentState& m) {
     if (state_out_.Write(m)) return;
     ++write_refused_;
-    if ((write_refused_ & (write_refused_ - 1)) == 0) {
+    if (std::has_single_bit(write_refused_)) {
       cli::Log(name_, "DDS refused the state of step " + std::to_string(m.step()) + " (" +
                           std::to_string(write_refused_) + " refused so far)");
     }

@@ -26,10 +26,7 @@ std::vector<skein::cli::OptionSpec> Options() {
                 "'spread' gives agent i (i - 1) / N * 0.5, so agents on shared cores do not all "
                 "wake at once",
                 true, "0"},
-               {"rt-priority",
-                "realtime: run the control loop under SCHED_FIFO at this priority (1..99; needs "
-                "CAP_SYS_NICE); the DDS threads keep the normal scheduler",
-                true, "0 = off"},
+               skein::cli::RealtimePriorityOption("control loop"),
                {"force", "run even if the gains are not delay-free stable", false, ""},
            });
   return o;
@@ -68,10 +65,7 @@ int main(int argc, char** argv) {
     if (!(opt.tick_phase >= 0.0 && opt.tick_phase < 0.5)) {
       throw cli::UsageError("--tick-phase must be in [0, 0.5)");
     }
-    opt.rt_priority = static_cast<int>(args.GetInt("rt-priority", 0));
-    if (opt.rt_priority < 0 || opt.rt_priority > 99) {
-      throw cli::UsageError("--rt-priority must be in 0..99 (0 = off)");
-    }
+    opt.rt_priority = cli::GetRealtimePriority(args);
     const core::DelayFreeVerdict verdict = core::CheckDelayFreeStability(spec);
     if (!verdict.stable) {
       std::cerr << "skein_agent: gains not stable without delay: " << verdict.reason << '\n';

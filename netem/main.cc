@@ -21,10 +21,7 @@ std::vector<skein::cli::OptionSpec> Options() {
                {"agent-timeout", "lockstep: seconds of silence before an agent is presumed dead",
                 true, "3"},
                {"stats-json", "write relay statistics to this file", true, ""},
-               {"rt-priority",
-                "realtime: run the relay loop under SCHED_FIFO at this priority (1..99; needs "
-                "CAP_SYS_NICE); the DDS threads keep the normal scheduler",
-                true, "0 = off"},
+               skein::cli::RealtimePriorityOption("relay loop"),
                {"set", "publish this runtime change file to a running netem and exit", true, ""},
            });
   return o;
@@ -56,10 +53,7 @@ int main(int argc, char** argv) {
     opt.startup_timeout_s = args.GetDouble("startup-timeout", 60.0);
     opt.agent_timeout_s = args.GetDouble("agent-timeout", 3.0);
     opt.stats_json = args.GetOr("stats-json", "");
-    opt.rt_priority = static_cast<int>(args.GetInt("rt-priority", 0));
-    if (opt.rt_priority < 0 || opt.rt_priority > 99) {
-      throw cli::UsageError("--rt-priority must be in 0..99 (0 = off)");
-    }
+    opt.rt_priority = cli::GetRealtimePriority(args);
     return netem::RunNetem(spec, dds, opt);
   } catch (const cli::UsageError& e) {
     std::cerr << "skein_netem: " << e.what() << "\n(see skein_netem --help)\n";

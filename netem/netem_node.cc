@@ -1,6 +1,7 @@
 #include "netem_node.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -261,7 +262,7 @@ class NetemNode {
       return true;
     }
     ++write_refused_;
-    if ((write_refused_ & (write_refused_ - 1)) == 0) {  // the 1st, 2nd, 4th, ...: no flood
+    if (std::has_single_bit(write_refused_)) {  // the 1st, 2nd, 4th, ...: no flood
       cli::Log(kName, "DDS refused the link sample " + std::to_string(sample.src()) + "->" +
                           std::to_string(sample.dst()) + " of step " +
                           std::to_string(sample.state().step()) + " (" +

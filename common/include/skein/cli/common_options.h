@@ -1,7 +1,9 @@
 #pragma once
 /// @file
-/// Options every DDS process shares (--config, --qos, --domain) and loading them.
+/// Options every DDS process shares (--config, --qos, --domain; --rt-priority for the periodic
+/// ones) and loading them.
 
+#include <string>
 #include <vector>
 
 #include "skein/cli/args.h"
@@ -17,5 +19,11 @@ std::vector<OptionSpec> CommonDdsOptions();
 /// domain id (per-host or per-test override).
 /// @throws config::ConfigError for a bad file, UsageError for a bad --domain.
 config::DdsSettings LoadDdsFromArgs(const Args& args);
+
+/// --rt-priority for a process whose realtime `loop` (e.g. "control loop") can run under
+/// SCHED_FIFO; see UseRealtimePriority.
+OptionSpec RealtimePriorityOption(const std::string& loop);
+/// --rt-priority's value, 0 (off) if not given. @throws UsageError outside 0..99.
+int GetRealtimePriority(const Args& args);
 
 }  // namespace skein::cli
