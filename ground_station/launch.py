@@ -39,7 +39,8 @@ def num_agents(config):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--config", required=True, help="swarm scenario YAML")
-    ap.add_argument("--qos", help="DDS settings YAML (default: config/qos.yaml next to the scenario)")
+    ap.add_argument("--qos", help="DDS settings YAML (default: qos.yaml next to the scenario if there is "
+                                  "one, else the repository's config/qos.yaml)")
     ap.add_argument("--build", default=os.path.join(HERE, "..", "build"), help="build directory with the binaries")
     ap.add_argument("--mode", choices=["lockstep", "realtime"], default="lockstep")
     ap.add_argument("--no-netem", action="store_true", help="realtime only: agents read each other directly")
@@ -70,7 +71,13 @@ def main():
         config = os.path.join(out, "scenario.yaml")
         with open(config, "w", encoding="utf-8") as f:
             f.write(text)
-    qos = os.path.abspath(args.qos) if args.qos else os.path.join(os.path.dirname(os.path.abspath(args.config)), "qos.yaml")
+    if args.qos:
+        qos = os.path.abspath(args.qos)
+    else:
+        qos = os.path.join(os.path.dirname(os.path.abspath(args.config)), "qos.yaml")
+        if not os.path.exists(qos):
+            qos = os.path.join(HERE, os.pardir, "config", "qos.yaml")
+        qos = os.path.normpath(qos)
     n = num_agents(config)
     common = ["--config", config, "--qos", qos]
     if args.domain is not None:
