@@ -371,33 +371,44 @@ RunSettings ParseRunSettings(const skein::cli::Args& args, const core::SwarmSpec
 
 enum class End { kFinished, kTimeout, kInterrupted };
 
-// Realtime: the start time is fixed when the mission is published, so publishing before the
-// agents have discovered us would spend the start delay on discovery (64 processes on 2 cores take
-// 20 s or more). Waits for the expected mission readers, reporting progress, then gives up
-// politely: the mission is durable, and late agents still get it.
-template <class MissionWriter>
-void WaitForReaders(const RunSettings& run, const MissionWriter& out) {
+// Before the mission is published, the recorder must hear everyone: a state or link status written
+// before its reader matched is lost for good (volatile topics), and in realtime the start time is
+// fixed at publication, so publishing before discovery ends would spend the start delay on it (64
+// processes on 2 cores take 20 s or more). Waits until the expected mission readers have matched,
+// every agent's state writer has matched the recorder and, when netem is among the readers, its
+// link-status writer too; reports progress; gives up after --match-timeout (the mission is
+// durable, so late agents still get it).
+template <class MissionWriter, class StateReader, class LinkReader>
+void WaitForSwarm(const RunSettings& run, int num_agents, const MissionWriter& mission,
+                  const StateReader& states, const LinkReader& links) {
+  const int link_writers = run.expect_readers > num_agents ? 1 : 0;
+  const auto ready = [&] {
+    return mission.matched() >= run.expect_readers && states.matched() >= num_agents &&
+           links.matched() >= link_writers;
+  };
+  const auto counts = [&] {
+    return "mission readers " + std::to_string(mission.matched()) + "/" +
+           std::to_string(run.expect_readers) + ", state writers " +
+           std::to_string(states.matched()) + "/" + std::to_string(num_agents) +
+           ", link-status writers " + std::to_string(links.matched()) + "/" +
+           std::to_string(link_writers);
+  };
   const double t0 = MonotonicNowS();
   double last_report = t0;
-  while (out.matched() < run.expect_readers && !skein::cli::StopRequested()) {
+  while (!ready() && !skein::cli::StopRequested()) {
     const double now = MonotonicNowS();
     if (now - t0 >= run.match_timeout_s) {
-      std::cerr << "skein_ground: only " << out.matched() << " of " << run.expect_readers
-                << " mission readers matched after " << run.match_timeout_s
-                << " s; publishing anyway\n";
+      std::cerr << "skein_ground: after " << run.match_timeout_s << " s only " << counts()
+                << "; publishing anyway\n";
       return;
     }
     if (now - last_report >= 2.0) {
-      std::cerr << "skein_ground: waiting for mission readers: " << out.matched() << "/"
-                << run.expect_readers << '\n';
+      std::cerr << "skein_ground: waiting for the swarm: " << counts() << '\n';
       last_report = now;
     }
-    skein::cli::SleepUntilMonotonic(skein::cli::NowMonotonicNs() + 50'000'000);
+    skein::cli::SleepUntilMonotonic(skein::cli::NowMonotonicNs() + 20'000'000);
   }
-  if (run.expect_readers > 0) {
-    std::cerr << "skein_ground: " << out.matched() << " mission readers matched after "
-              << MonotonicNowS() - t0 << " s\n";
-  }
+  std::cerr << "skein_ground: " << counts() << " matched after " << MonotonicNowS() - t0 << " s\n";
 }
 
 // Records states and link statuses until the mission is over, the timeout passes or a stop is
@@ -463,7 +474,7 @@ int RunGround(const skein::cli::Args& args) {
       participant, dds::kLinkStatusTopic,
       dds::MakeReaderQos(qos.settings, dds::TopicKind::kLinkStatus, record_timing));
 
-  if (run.realtime) WaitForReaders(run, mission_out);
+  WaitForSwarm(run, spec.num_agents, mission_out, states_in, links_in);
 
   // The revision increases from run to run (seconds since the epoch), so agents that kept an
   // older mission recognise this one as newer. The mission is durable: late agents get it too.
