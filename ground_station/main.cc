@@ -186,11 +186,11 @@ std::vector<skein::cli::OptionSpec> RunOptions() {
           {"start-delay", "realtime: the mission starts this many seconds after publishing", true,
            "5"},
           {"expect-readers",
-           "realtime: wait until this many mission readers (the agents, plus netem) have matched "
-           "before publishing, so the start time is not spent on discovery",
+           "wait until this many mission readers (the agents, plus netem) and every agent's state "
+           "writer (and, with netem, its link-status writer) have matched before publishing",
            true, "N (the agents)"},
-          {"match-timeout",
-           "realtime: publish anyway after waiting this many seconds for the readers", true, "60"},
+          {"match-timeout", "publish anyway after waiting this many seconds for the swarm", true,
+           "60"},
           {"step-timeout",
            "seconds to wait for a step's missing states; an agent silent this long after "
            "reporting counts as lost",
