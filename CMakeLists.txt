@@ -29,11 +29,15 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(GTest REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(spdlog REQUIRED)
 
 # --- Core: pure, deterministic, no DDS, no YAML -------------------------------------------------
 add_library(skein_core
   common/src/core/swarm_spec.cc
   common/src/core/topology.cc
+  common/src/core/topology_generator.cc
   common/src/core/link_model.cc
   common/src/core/delay_model.cc
   common/src/core/network_process.cc
@@ -54,13 +58,24 @@ add_library(skein_core
   common/src/core/link_relay.cc
   common/src/core/gain_gate.cc
 )
-target_include_directories(skein_core PUBLIC common/include)
-target_link_libraries(skein_core PUBLIC Eigen3::Eigen PRIVATE skein_warnings)
+target_include_directories(skein_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/common/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(skein_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:skein_warnings>)
+add_library(skein::core ALIAS skein_core)
 
 # --- Config: the only place yaml-cpp appears --------------------------------------------------
 add_library(skein_config common/src/config/load.cc common/src/config/yaml_reader.cc
   common/src/config/qos.cc common/src/config/netem_change.cc)
-target_link_libraries(skein_config PUBLIC skein_core PRIVATE yaml-cpp skein_warnings)
+target_link_libraries(skein_config PUBLIC skein_core PRIVATE yaml-cpp $<BUILD_INTERFACE:skein_warnings>)
+add_library(skein::config ALIAS skein_config)
+
+# --- Process plumbing: command line (CLI11), logging (spdlog), clocks, run outputs (JSON) --------
+add_library(skein_cli common/src/cli/app.cc common/src/cli/log.cc common/src/cli/clock.cc
+  common/src/cli/stop.cc common/src/cli/rt_priority.cc common/src/cli/run_output.cc
+  common/src/cli/latency_histogram.cc)
+target_link_libraries(skein_cli PUBLIC skein_core skein_config CLI11::CLI11 spdlog::spdlog
+  nlohmann_json::nlohmann_json PRIVATE skein_warnings)
+add_library(skein::cli ALIAS skein_cli)
 
 # --- Wire types: generated at build time by fastddsgen (never committed) ------------------------
 find_package(fastcdr REQUIRED)
@@ -86,25 +101,58 @@ set_target_properties(skein_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # --- DDS wiring shared by agent, netem and ground station (the only Fast DDS includes) ---------
 add_library(skein_dds common/src/dds/participant.cc common/src/dds/topics.cc common/src/dds/convert.cc
-  common/src/dds/link_dst_filter.cc)
-target_link_libraries(skein_dds PUBLIC skein_core skein_config skein_msgs PRIVATE skein_warnings)
+  common/src/dds/link_dst_filter.cc common/src/dds/mission_wait.cc common/src/dds/state_check.cc)
+target_link_libraries(skein_dds PUBLIC skein_core skein_config skein_cli skein_msgs
+  PRIVATE skein_warnings)
+add_library(skein::dds ALIAS skein_dds)
+
+# --- The processes: node logic in libraries (unit-tested), mains that parse and run -------------
+# Node headers are included from the source root ("agent/agent_core.h").
+add_library(skein_agent_lib agent/agent_options.cc agent/sample_acceptance.cc
+  agent/neighbour_table.cc agent/agent_core.cc agent/agent_node.cc)
+target_include_directories(skein_agent_lib PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(skein_agent_lib PUBLIC skein_dds PRIVATE skein_warnings)
+add_executable(skein-agent agent/main.cc)
+target_link_libraries(skein-agent PRIVATE skein_agent_lib skein_warnings)
+
+add_library(skein_netem_lib netem/netem_options.cc netem/reconfiguration.cc
+  netem/link_sequencer.cc netem/relay_schedule.cc netem/netem_node.cc)
+target_include_directories(skein_netem_lib PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(skein_netem_lib PUBLIC skein_dds PRIVATE skein_warnings)
+add_executable(skein-netem netem/main.cc)
+target_link_libraries(skein-netem PRIVATE skein_netem_lib skein_warnings)
+
+find_package(SQLite3 REQUIRED)
+add_library(skein_ground_lib ground_station/recorder.cc ground_station/export.cc
+  ground_station/live_view.cc ground_station/ground_options.cc ground_station/sample_validation.cc
+  ground_station/swarm_wait.cc ground_station/recording_session.cc ground_station/ground_node.cc)
+target_include_directories(skein_ground_lib PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(skein_ground_lib PUBLIC skein_dds SQLite::SQLite3 PRIVATE skein_warnings)
+add_executable(skein-ground ground_station/main.cc)
+target_link_libraries(skein-ground PRIVATE skein_ground_lib skein_warnings)
 
 # --- Tools ------------------------------------------------------------------------------------
-add_library(skein_cli common/src/cli/args.cc common/src/cli/output.cc common/src/cli/run_output.cc
-  common/src/cli/process.cc common/src/cli/common_options.cc)
-target_link_libraries(skein_cli PUBLIC skein_core PRIVATE skein_warnings)
-
+# skein-sim and skein-analyze: options and logic in a library (unit-tested), mains that parse and
+# run. Headers are included from the source root ("common/tools/analyze_report.h").
+add_library(skein_tools common/tools/sim_command.cc common/tools/analyze_report.cc)
+target_include_directories(skein_tools PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(skein_tools PUBLIC skein_cli PRIVATE skein_warnings)
+add_library(skein::tools ALIAS skein_tools)
 add_executable(skein-sim common/tools/skein_sim.cc)
-target_link_libraries(skein-sim PRIVATE skein_config skein_cli skein_warnings)
+target_link_libraries(skein-sim PRIVATE skein_tools skein_warnings)
 add_executable(skein-analyze common/tools/skein_analyze.cc)
-target_link_libraries(skein-analyze PRIVATE skein_config skein_cli skein_warnings)
+target_link_libraries(skein-analyze PRIVATE skein_tools skein_warnings)
+# A hostile peer for the DDS tests: publishes spoofed, non-finite, future and unknown states.
+add_executable(skein-inject tests/dds/inject.cc)
+target_link_libraries(skein-inject PRIVATE skein_dds skein_warnings)
 
-# --- Tests ------------------------------------------------------------------------------------
+# --- Unit tests (GoogleTest) ------------------------------------------------------------------
 enable_testing()
 include(GoogleTest)
 set(SKEIN_TEST_SOURCES
   tests/core/random_test.cc
   tests/core/topology_test.cc
+  tests/core/topology_generator_test.cc
   tests/core/formation_test.cc
   tests/core/history_test.cc
   tests/core/controller_test.cc
@@ -125,65 +173,168 @@ target_compile_definitions(skein_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_
   SKEIN_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
 gtest_discover_tests(skein_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(skein_cli_tests tests/cli/app_test.cc tests/cli/log_throttle_test.cc
+  tests/cli/latency_histogram_test.cc)
+target_link_libraries(skein_cli_tests PRIVATE skein_cli GTest::gtest_main skein_warnings)
+target_compile_definitions(skein_cli_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+gtest_discover_tests(skein_cli_tests DISCOVERY_TIMEOUT 60)
+
+# The DDS wiring inside one process (real participants, filters, limits, endpoints, mission).
+add_executable(skein_dds_tests tests/dds/unit/dds_wiring_test.cc tests/dds/unit/convert_test.cc
+  tests/dds/unit/endpoint_test.cc tests/dds/unit/mission_wait_test.cc)
+target_link_libraries(skein_dds_tests PRIVATE skein_dds GTest::gtest_main skein_warnings)
+target_compile_definitions(skein_dds_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+gtest_discover_tests(skein_dds_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(skein_agent_tests tests/agent/sample_acceptance_test.cc
+  tests/agent/neighbour_table_test.cc tests/agent/agent_core_test.cc tests/agent/agent_options_test.cc)
+target_link_libraries(skein_agent_tests PRIVATE skein_agent_lib GTest::gtest_main skein_warnings)
+target_compile_definitions(skein_agent_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+gtest_discover_tests(skein_agent_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(skein_netem_tests tests/netem/reconfiguration_test.cc
+  tests/netem/link_sequencer_test.cc tests/netem/relay_schedule_test.cc)
+target_link_libraries(skein_netem_tests PRIVATE skein_netem_lib GTest::gtest_main skein_warnings)
+target_compile_definitions(skein_netem_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+gtest_discover_tests(skein_netem_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(skein_ground_tests tests/ground/recorder_test.cc tests/ground/live_view_test.cc
+  tests/ground/sample_validation_test.cc tests/ground/swarm_wait_test.cc
+  tests/ground/recording_session_test.cc)
+target_link_libraries(skein_ground_tests PRIVATE skein_ground_lib GTest::gtest_main skein_warnings)
+target_compile_definitions(skein_ground_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+gtest_discover_tests(skein_ground_tests DISCOVERY_TIMEOUT 60)
+
+# skein-sim's and skein-analyze's options, runs and JSON report (the keys the scripts read).
+add_executable(skein_tools_tests tests/tools/analyze_report_test.cc tests/tools/sim_command_test.cc)
+target_link_libraries(skein_tools_tests PRIVATE skein_tools GTest::gtest_main skein_warnings)
+target_compile_definitions(skein_tools_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+gtest_discover_tests(skein_tools_tests DISCOVERY_TIMEOUT 60)
+
+# The realtime loops' per-tick work allocates nothing (a global operator new that counts; its own
+# binary, so the counting replaces no other test's allocator).
+add_executable(skein_alloc_tests tests/alloc/realtime_alloc_test.cc)
+target_link_libraries(skein_alloc_tests PRIVATE skein_agent_lib skein_netem_lib GTest::gtest_main
+  skein_warnings)
+target_compile_definitions(skein_alloc_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+gtest_discover_tests(skein_alloc_tests DISCOVERY_TIMEOUT 60)
+
 # CLI smoke tests: the shipped scenarios run through the real binaries.
 add_test(NAME cli.sim_paper_json COMMAND skein-sim --config ${CMAKE_SOURCE_DIR}/config/paper_switching_tau2.yaml --json)
 add_test(NAME cli.analyze_paper_json COMMAND skein-analyze --config ${CMAKE_SOURCE_DIR}/config/paper_switching_tau2.yaml --json --lyapunov-steps 2000 --lyapunov-runs 8 --algorithm1-runs 20)
 add_test(NAME cli.sim_bad_config COMMAND skein-sim --config ${CMAKE_SOURCE_DIR}/tests/data/bad_sigma.yaml)
 set_tests_properties(cli.sim_bad_config PROPERTIES WILL_FAIL TRUE)
+foreach(bin skein-agent skein-netem skein-ground skein-sim skein-analyze skein-inject)
+  add_test(NAME cli.help.${bin} COMMAND ${bin} --help)
+endforeach()
+add_test(NAME cli.help.skein-ground-export COMMAND skein-ground export --help)
+add_test(NAME cli.help.skein-netem-set COMMAND skein-netem set --help)
 
-# --- Benchmarks (not part of ctest) -----------------------------------------------------------
-if(SKEIN_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
-  add_executable(skein_bench tests/bench/simulator_bench.cc tests/bench/analysis_bench.cc)
-  target_link_libraries(skein_bench PRIVATE skein_core skein_config benchmark::benchmark_main skein_warnings)
-  target_compile_definitions(skein_bench PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+# --- Real-process tests (pytest, run by ctest; label "dds"); each uses its own DDS domain --------
+# Debian's interpreter: it has python3-yaml, -psutil and -pytest (the python3 first on PATH may not).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
-
-# --- Processes ---------------------------------------------------------------------------------
-add_executable(skein_agent agent/main.cc agent/agent_node.cc)
-target_link_libraries(skein_agent PRIVATE skein_dds skein_cli skein_warnings)
-add_executable(skein_netem netem/main.cc netem/netem_node.cc)
-target_link_libraries(skein_netem PRIVATE skein_dds skein_cli skein_warnings)
-
-# --- Real-process DDS tests (label "dds"); each uses its own DDS domain ------------------------
-add_executable(skein_inject tests/dds/inject.cc)
-target_link_libraries(skein_inject PRIVATE skein_dds skein_cli skein_warnings)
-# The DDS wiring inside one process (content filter, resource limits): plain gtests, no label.
-add_executable(skein_dds_tests tests/dds/unit/dds_wiring_test.cc)
-target_link_libraries(skein_dds_tests PRIVATE skein_dds GTest::gtest_main skein_warnings)
-gtest_discover_tests(skein_dds_tests DISCOVERY_TIMEOUT 60)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import yaml, psutil, pytest"
+  RESULT_VARIABLE SKEIN_PY_MODULES_MISSING OUTPUT_QUIET ERROR_QUIET)
+if(SKEIN_PY_MODULES_MISSING)
+  message(FATAL_ERROR "${Python3_EXECUTABLE} lacks python3-yaml, python3-psutil or python3-pytest "
+    "(bash .ci/setup-deps installs them; or pass -DPython3_EXECUTABLE=/usr/bin/python3)")
+endif()
+add_test(NAME launcher.unit COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+  ${CMAKE_SOURCE_DIR}/tests/launcher)
 foreach(t lockstep_bitexact realtime bad_samples stale_and_dead config_errors)
-  add_test(NAME dds.${t} COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/dds/${t}_test.py)
+  add_test(NAME dds.${t} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+    ${CMAKE_SOURCE_DIR}/tests/dds/test_${t}.py)
   set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 600 RUN_SERIAL TRUE
     ENVIRONMENT "SKEIN_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endforeach()
 
-# --- Ground station ----------------------------------------------------------------------------
-# skein_ground: publishes the mission, records the swarm into SQLite (WAL), prints the summary;
-# `skein_ground export` writes skein-sim's CSVs from a recording. Headers are included from the
-# source root ("ground_station/recorder.h").
-find_package(SQLite3 REQUIRED)
-add_library(skein_ground_lib ground_station/recorder.cc ground_station/export.cc
-  ground_station/live_view.cc)
-target_include_directories(skein_ground_lib PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(skein_ground_lib PUBLIC skein_dds skein_cli SQLite::SQLite3
-  PRIVATE skein_warnings)
-add_executable(skein_ground ground_station/main.cc)
-target_link_libraries(skein_ground PRIVATE skein_ground_lib skein_warnings)
+# --- Topology generators across implementations ------------------------------------------------
+# The edges the scenario loader generates (skein-print-edges) must equal, in order, those of the
+# separate Python implementation in bench/peer_numpy.py --print-edges (Debian's python3: numpy,
+# yaml). tests/config/compare_edges.sh runs both and diffs them.
+add_executable(skein-print-edges tests/config/print_edges.cc)
+target_link_libraries(skein-print-edges PRIVATE skein_config skein_warnings)
+set(SKEIN_TOPOLOGY_DIR ${CMAKE_BINARY_DIR}/topology_scenarios)
+# topology.peer_numpy_NAME: SCENARIO through the loader vs. the peer with the options after it.
+function(skein_topology_peer_test name scenario)
+  add_test(NAME topology.peer_numpy_${name}
+    COMMAND ${CMAKE_SOURCE_DIR}/tests/config/compare_edges.sh $<TARGET_FILE:skein-print-edges>
+      ${scenario} -- ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/peer_numpy.py --print-edges
+      ${ARGN})
+endfunction()
+# A generated scenario file of N agents with `topology: TOPOLOGY`.
+function(skein_topology_scenario name num_agents topology)
+  file(CONFIGURE OUTPUT ${SKEIN_TOPOLOGY_DIR}/${name}.yaml
+    CONTENT "num_agents: ${num_agents}\nsigma: 0.2\ntopology: ${topology}\n")
+endfunction()
+# The benchmarks' graph: degree 6, default seed, against the peer's own `--graph regular6`.
+foreach(n 4 8 10 64 256 1000 4096)
+  skein_topology_scenario(regular6_n${n} ${n} "{kind: random_regular, degree: 6}")
+  skein_topology_peer_test(regular6_n${n} ${SKEIN_TOPOLOGY_DIR}/regular6_n${n}.yaml
+    --n ${n} --graph regular6)
+endforeach()
+# Every kind through both scenario readers (NAME, N, topology).
+set(SKEIN_TOPOLOGY_CASES
+  "random_regular_d1|30|{kind: random_regular, degree: 1, seed: 0}"
+  "random_regular_d3|100|{kind: random_regular, degree: 3, seed: 12345}"
+  "random_regular_d16|500|{kind: random_regular, degree: 16, seed: 18446744073709551615}"
+  "ring_n2|2|{kind: ring}"
+  "ring_n7|7|{kind: ring}"
+  "complete_n9|9|{kind: complete}"
+  "grid_3x5|15|{kind: grid, rows: 3, cols: 5}"
+  "grid_1x5_wrap|5|{kind: grid, rows: 1, cols: 5, wrap: true}"
+  "grid_2x6_wrap|12|{kind: grid, rows: 2, cols: 6, wrap: true}"
+  "grid_6x4_wrap|24|{kind: grid, rows: 6, cols: 4, wrap: true}")
+foreach(case IN LISTS SKEIN_TOPOLOGY_CASES)
+  string(REPLACE "|" ";" fields "${case}")
+  list(GET fields 0 name)
+  list(GET fields 1 num_agents)
+  list(GET fields 2 topology)
+  skein_topology_scenario(${name} ${num_agents} "${topology}")
+  skein_topology_peer_test(${name} ${SKEIN_TOPOLOGY_DIR}/${name}.yaml
+    --config ${SKEIN_TOPOLOGY_DIR}/${name}.yaml)
+endforeach()
+# The shipped scale scenarios, and one that lists its edges.
+foreach(name scale_ring_4096 scale_random_regular_256 paper_deployment_case2)
+  skein_topology_peer_test(${name} ${CMAKE_SOURCE_DIR}/config/${name}.yaml
+    --config ${CMAKE_SOURCE_DIR}/config/${name}.yaml)
+endforeach()
 
-add_executable(skein_ground_tests tests/ground/recorder_test.cc tests/ground/live_view_test.cc)
-target_link_libraries(skein_ground_tests PRIVATE skein_ground_lib GTest::gtest_main skein_warnings)
-target_compile_definitions(skein_ground_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
-gtest_discover_tests(skein_ground_tests DISCOVERY_TIMEOUT 60)
-add_test(NAME cli.ground_help COMMAND skein_ground --help)
-add_test(NAME cli.ground_export_help COMMAND skein_ground export --help)
-# --- End ground station ------------------------------------------------------------------------
-
-# --- DDS benchmarks ---------------------------------------------------------------------------
-# skein_hop_bench: one raw DDS hop vs agent -> netem -> agent (tests/bench/README.md). Not ctest.
+# --- Benchmarks (not part of ctest) -----------------------------------------------------------
 if(SKEIN_BUILD_BENCHMARKS)
-  add_executable(skein_hop_bench tests/bench/dds_hop_bench.cc)
-  target_link_libraries(skein_hop_bench PRIVATE skein_dds skein_cli skein_warnings)
-  target_compile_definitions(skein_hop_bench PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+  find_package(benchmark REQUIRED)
+  add_executable(skein-bench tests/bench/simulator_bench.cc tests/bench/analysis_bench.cc)
+  target_link_libraries(skein-bench PRIVATE skein_core skein_config benchmark::benchmark_main
+    skein_warnings)
+  target_compile_definitions(skein-bench PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+  # One raw DDS hop vs agent -> netem -> agent (tests/bench/README.md).
+  add_executable(skein-hop-bench tests/bench/dds_hop_bench.cc)
+  target_link_libraries(skein-hop-bench PRIVATE skein_dds skein_warnings)
+  target_compile_definitions(skein-hop-bench PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
 endif()
+
+# --- Install and the exported CMake package: find_package(skein) gives skein::core, skein::config -
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(skein_core PROPERTIES EXPORT_NAME core)
+set_target_properties(skein_config PROPERTIES EXPORT_NAME config)
+install(TARGETS skein_core skein_config EXPORT skeinTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY common/include/skein/core common/include/skein/config
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/skein)
+install(TARGETS skein-agent skein-netem skein-ground skein-sim skein-analyze
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT skeinTargets NAMESPACE skein:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/skein)
+configure_package_config_file(cmake/skeinConfig.cmake.in ${CMAKE_BINARY_DIR}/skeinConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/skein)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/skeinConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/skeinConfig.cmake ${CMAKE_BINARY_DIR}/skeinConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/skein)
+# A consumer project builds against the installed package and runs (tests/package/).
+add_test(NAME package.find_package COMMAND ${CMAKE_COMMAND}
+  -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+  -DWORK_DIR=${CMAKE_BINARY_DIR}/package_test -P ${CMAKE_SOURCE_DIR}/tests/package/run.cmake)

@@ -23,9 +23,16 @@ peer does not reproduce skein's counter-based hash, so trajectories agree only i
 (with p = 1 and tau_m = 0 they agree with skein to rounding). Setup (graph, initial states) uses
 skein's SplitMix64 so that both programs run on the same graph from the same initial states.
 
-Run it with /usr/bin/python3 (Debian's python3-numpy); prints one JSON object. agent_steps_per_s
-is per CPU second of this process (like Google Benchmark's items_per_second); the numpy calls used
-here are single-threaded.
+The graph is the benchmark's (--n with --graph ring or regular6), or N and the base graph of a
+scenario file (--config: its `edges:` list or its `topology:` generator, read with python3-yaml).
+The generators (ring, complete, grid, random_regular) are a separate Python implementation of the
+scheme documented in skein/core/topology_generator.h (random_regular generalises this peer's
+original regular6 builder). --print-edges prints the edges instead of running, and the ctest tests
+topology.peer_numpy_* check that they are the edges skein's loader generates, in the same order.
+
+Run it with /usr/bin/python3 (Debian's python3-numpy and python3-yaml); prints one JSON object.
+agent_steps_per_s is per CPU second of this process (like Google Benchmark's items_per_second); the
+numpy calls used here are single-threaded.
 """
 
 import argparse
@@ -35,11 +42,14 @@ import sys
 import time
 
 import numpy as np
+import yaml
 
 MASK64 = (1 << 64) - 1
 GOLDEN = 0x9E3779B97F4A7C15
-GRAPH_SEED = 0x5EED0006  # tests/bench/simulator_bench.cc kGraphSeed
-MATCHINGS = 6
+GRAPH_SEED = 0x5EED0006  # kDefaultRandomRegularSeed (skein/core/topology_generator.h)
+MATCHINGS = 6  # the benchmarks' regular6 graph
+MAX_RANDOM_REGULAR_DEGREE = 16  # kMaxRandomRegularDegree
+MAX_SHUFFLES_PER_MATCHING = 100000  # kMaxShufflesPerMatching
 
 
 def splitmix64(x):
@@ -62,27 +72,58 @@ def to_index(draw, n):
     return ((draw >> 32) * n) >> 32
 
 
+# ---- Base graphs: the generators documented in skein/core/topology_generator.h (same edges, same
+# order), implemented separately in Python, and the `edges:` / `topology:` keys of a scenario file.
+
+
 def ring_edges(n):
-    if n == 2:
-        return [(0, 1)]
+    """i -- (i+1) mod N; N = 2 is one edge and N = 1 has none."""
+    if n <= 2:
+        return [(0, 1)] if n == 2 else []
     return [(i, (i + 1) % n) for i in range(n)]
 
 
-def regular6_edges(n):
-    """Union of six random perfect matchings without repeated edges, bit-identical to
-    MakeRegular6() in tests/bench/simulator_bench.cc (setup only, not timed)."""
-    if n <= MATCHINGS + 1:
-        return [(i, j) for i in range(n) for j in range(i + 1, n)]
+def complete_edges(n):
+    return [(i, j) for i in range(n) for j in range(i + 1, n)]
+
+
+def grid_edges(rows, cols, wrap):
+    """Agent (r, c) is r * cols + c; each links to its right, then its lower neighbour. With wrap
+    the last column (row) links back to the first unless the dimension is 1 or 2, where that edge
+    does not exist or already does."""
+    def step(position, length):
+        if position + 1 < length:
+            return position + 1
+        return 0 if wrap and length >= 3 else None
+
+    edges = []
+    for r in range(rows):
+        for c in range(cols):
+            right, below = step(c, cols), step(r, rows)
+            if right is not None:
+                edges.append((r * cols + c, r * cols + right))
+            if below is not None:
+                edges.append((r * cols + c, below * cols + c))
+    return edges
+
+
+def random_regular_edges(n, degree, seed):
+    """Union of `degree` random perfect matchings without repeated edges (setup only, not timed).
+    Draw k is SplitMix64(SplitMix64(seed) + k), counted over every shuffle, rejected ones too; a
+    matching is a Fisher-Yates shuffle (j = to_index(draw, i + 1) for i = N-1 .. 1) paired as
+    (perm[2m], perm[2m+1]), redrawn if it repeats an edge. For N <= degree + 1: the complete graph."""
+    if n <= degree + 1:
+        return complete_edges(n)
     if n % 2:
-        raise SystemExit("regular6 needs an even N")
-    base = splitmix64(GRAPH_SEED)
+        raise SystemExit(f"random_regular: num_agents must be even, got {n}")
+    base = splitmix64(seed)
     counter = 0
     seen = set()
     edges = []
-    for _ in range(MATCHINGS):
-        for attempt in range(100000):
+    for matching in range(degree):
+        for attempt in range(MAX_SHUFFLES_PER_MATCHING):
             # The draws of one shuffle are independent of the shuffle, so make them in one go.
-            ks = np.arange(counter, counter + n - 1, dtype=np.uint64) + np.uint64(base)
+            ks = np.arange(n - 1, dtype=np.uint64) + np.uint64((base + counter) & MASK64)
             draws = splitmix64_np(ks)
             counter += n - 1
             perm = list(range(n))
@@ -95,8 +136,78 @@ def regular6_edges(n):
                 edges.extend(pairs)
                 break
         else:
-            raise SystemExit("no matching found")
+            raise SystemExit(f"random_regular: no perfect matching without a repeated edge in "
+                             f"{MAX_SHUFFLES_PER_MATCHING} shuffles (matching {matching + 1} of {degree})")
     return sorted(edges)
+
+
+def regular6_edges(n):
+    """The benchmarks' 6-regular graph: MakeEdges(n, Graph::kRegular6) in
+    tests/bench/simulator_bench.cc."""
+    return random_regular_edges(n, MATCHINGS, GRAPH_SEED)
+
+
+def _integer(value, what, lo, hi=None):
+    if isinstance(value, bool) or not isinstance(value, int) or value < lo or (hi is not None and value > hi):
+        limit = f"an integer >= {lo}" if hi is None else f"an integer in [{lo}, {hi}]"
+        raise SystemExit(f"{what}: expected {limit}, found {value!r}")
+    return value
+
+
+def _keys(section, allowed, what):
+    unknown = sorted(set(section) - set(allowed))
+    if unknown:
+        raise SystemExit(f"{what}: unknown key(s) {', '.join(map(str, unknown))} (allowed: {', '.join(allowed)})")
+
+
+def topology_edges(n, topology):
+    """The edges of a scenario's `topology: {kind: ...}` map (config/README.md)."""
+    if not isinstance(topology, dict) or "kind" not in topology:
+        raise SystemExit(f"topology: expected a map with a kind, found {topology!r}")
+    kind = topology["kind"]
+    if kind in ("ring", "complete"):
+        _keys(topology, ["kind"], f"topology kind '{kind}'")
+        return ring_edges(n) if kind == "ring" else complete_edges(n)
+    if kind == "grid":
+        _keys(topology, ["kind", "rows", "cols", "wrap"], "topology kind 'grid'")
+        rows = _integer(topology.get("rows"), "topology.rows", 1)
+        cols = _integer(topology.get("cols"), "topology.cols", 1)
+        wrap = topology.get("wrap", False)
+        if not isinstance(wrap, bool):
+            raise SystemExit(f"topology.wrap: expected true or false, found {wrap!r}")
+        if rows * cols != n:
+            raise SystemExit(f"topology: grid: rows x cols = {rows} x {cols} = {rows * cols}, but num_agents = {n}")
+        return grid_edges(rows, cols, wrap)
+    if kind == "random_regular":
+        _keys(topology, ["kind", "degree", "seed"], "topology kind 'random_regular'")
+        degree = _integer(topology.get("degree"), "topology.degree", 1, MAX_RANDOM_REGULAR_DEGREE)
+        seed = _integer(topology.get("seed", GRAPH_SEED), "topology.seed", 0, MASK64)
+        return random_regular_edges(n, degree, seed)
+    raise SystemExit(f"topology.kind: unknown kind {kind!r} (allowed: ring, complete, grid, random_regular)")
+
+
+def scenario_graph(path):
+    """(N, kind, edges) of a scenario file: `edges:` (agent ids 1..N, made 0-based) or `topology:`,
+    exactly one of them. Only these keys are read; skein's loader checks the rest."""
+    with open(path, encoding="utf-8") as f:
+        scenario = yaml.safe_load(f)
+    if not isinstance(scenario, dict):
+        raise SystemExit(f"{path}: the document must be a map of scenario keys")
+    n = _integer(scenario.get("num_agents"), f"{path}: num_agents", 1)
+    if ("edges" in scenario) == ("topology" in scenario):
+        raise SystemExit(f"{path}: give exactly one of 'edges' and 'topology'")
+    if "topology" in scenario:
+        edges = topology_edges(n, scenario["topology"])
+        return n, scenario["topology"]["kind"], edges
+    if not isinstance(scenario["edges"], list):
+        raise SystemExit(f"{path}: edges: expected a sequence of [i, j], found {scenario['edges']!r}")
+    edges = []
+    for k, edge in enumerate(scenario["edges"]):
+        if not isinstance(edge, list) or len(edge) != 2:
+            raise SystemExit(f"{path}: edges[{k}]: expected [i, j], found {edge!r}")
+        i, j = (_integer(a, f"{path}: edges[{k}]", 1, n) - 1 for a in edge)
+        edges.append((i, j))
+    return n, "edges", edges
 
 
 def initial_states(n, seed, position_range=5.0, velocity_range=0.0):
@@ -128,8 +239,7 @@ class Circle:
         return p
 
 
-def run(n, graph, steps, tau_m, p, sigma=0.2, k1=0.08, k2=0.13, seed=20240601, warmup=8):
-    edges = ring_edges(n) if graph == "ring" else regular6_edges(n)
+def run(n, graph, edges, steps, tau_m, p, sigma=0.2, k1=0.08, k2=0.13, seed=20240601, warmup=8):
     e = np.array(edges, dtype=np.int64).reshape(-1, 2)
     num_edges = len(e)
     # Directed channels: c < E is a -> b, c >= E is b -> a; the sample of src goes to dst.
@@ -207,16 +317,31 @@ def run(n, graph, steps, tau_m, p, sigma=0.2, k1=0.08, k2=0.13, seed=20240601, w
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--n", type=int, default=4096)
-    ap.add_argument("--graph", choices=["ring", "regular6"], default="ring")
+    ap.add_argument("--n", type=int, help="number of agents (default 4096)")
+    ap.add_argument("--graph", choices=["ring", "regular6"], help="benchmark graph (default ring)")
+    ap.add_argument("--config", metavar="SCENARIO_YAML",
+                    help="take N and the graph (edges: or topology:) from this scenario instead of "
+                    "--n and --graph; the other settings stay those of the options below")
+    ap.add_argument("--print-edges", action="store_true",
+                    help="print the graph's edges, one 0-based 'i j' per line, and exit")
     ap.add_argument("--steps", type=int, default=0,
                     help="timed steps (default: 1e6 agent-steps, 200 to 50000 steps)")
     ap.add_argument("--tau-m", type=int, default=2)
     ap.add_argument("--p", type=float, default=0.7)
     ap.add_argument("--seed", type=int, default=20240601)
     args = ap.parse_args(argv)
-    steps = args.steps or max(200, min(50_000, 1_000_000 // args.n))
-    json.dump(run(args.n, args.graph, steps, args.tau_m, args.p, seed=args.seed), sys.stdout)
+    if args.config is not None:
+        if args.n is not None or args.graph is not None:
+            ap.error("--config gives N and the graph; do not combine it with --n or --graph")
+        n, graph, edges = scenario_graph(args.config)
+    else:
+        n, graph = args.n or 4096, args.graph or "ring"
+        edges = ring_edges(n) if graph == "ring" else regular6_edges(n)
+    if args.print_edges:
+        sys.stdout.writelines(f"{i} {j}\n" for i, j in edges)
+        return
+    steps = args.steps or max(200, min(50_000, 1_000_000 // n))
+    json.dump(run(n, graph, edges, steps, args.tau_m, args.p, seed=args.seed), sys.stdout)
     sys.stdout.write("\n")
 
 

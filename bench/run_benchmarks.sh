@@ -21,7 +21,7 @@ set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
-bench="${1:-${SKEIN_BENCH:-$root/build/skein_bench}}"
+bench="${1:-${SKEIN_BENCH:-$root/build/skein-bench}}"
 out_dir="${OUT_DIR:-$root/build/bench}"
 reps="${REPS:-3}"
 python="${PYTHON:-/usr/bin/python3}"

@@ -1,5 +1,6 @@
 #include "ground_station/export.h"
 
+#include <charconv>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
@@ -56,8 +57,17 @@ ExportResult ExportRecording(const std::string& db_path, const std::string& out_
                              "' in its meta table");
   }
   const auto source = meta.find(meta_key::kConfigPath);
-  const core::SwarmSpec spec = config::ParseSwarmSpec(
+  core::SwarmSpec spec = config::ParseSwarmSpec(
       yaml->second, source != meta.end() ? source->second : db_path + ":meta");
+  // The run's step count, which the ground station's --steps may have set.
+  if (const auto steps = meta.find(meta_key::kSteps); steps != meta.end()) {
+    const std::string& text = steps->second;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), spec.steps);
+    if (ec != std::errc() || end != text.data() + text.size() || spec.steps < 1) {
+      throw std::runtime_error("recording '" + db_path + "': meta '" + meta_key::kSteps +
+                               "' is not a step count: '" + text + "'");
+    }
+  }
   const core::ReferenceModel reference(spec);
 
   std::filesystem::create_directories(out_dir);

@@ -17,7 +17,8 @@ struct ExportResult {
 };
 
 /// Writes `out_dir`/states.csv and `out_dir`/links.csv (creating the directory) from the recording
-/// at `db_path`, for steps 0 .. steps - 1 as skein-sim does (the recorded state of step `steps`
+/// at `db_path`, for steps 0 .. steps - 1 as skein-sim does, with steps from the meta table (the
+/// run's count) or else the scenario (the recorded state of step `steps`
 /// only supplies the last row's input). The reference r(t) and the error e = x - r are recomputed
 /// with core::ReferenceModel from the scenario text stored in the recording's meta. Rows whose
 /// state never arrived are left out; an input that never arrived is written as empty fields.

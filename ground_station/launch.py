@@ -1,191 +1,100 @@
-#!/usr/bin/env python3
-"""skein_launch: start a whole swarm on this machine as separate processes -- N agents, netem and
-the ground station -- wait for the mission to finish, stop everything cleanly, print the summary,
-and (optionally) export the recording and draw the paper's figures.
+#!/usr/bin/python3
+"""launch.py: start a whole swarm on this machine as separate processes -- N agents, netem and the
+ground station -- wait for the mission to finish, stop everything cleanly, print the summary JSON,
+and (with --plots) export the recording and draw the paper's figures.
 
-Every process is a real Fast DDS participant; they talk only over DDS.
+Every process is a real Fast DDS participant; they talk only over DDS. SIGTERM, SIGINT and SIGHUP
+stop every process and exit with 128 + the signal number. The work is done by the skein_launch
+package next to this file; run with /usr/bin/python3 (python3-yaml, python3-psutil).
 """
 import argparse
 import json
 import os
-import re
-import shutil
-import signal
+import shlex
 import subprocess
 import sys
-import time
+
+from skein_launch import LaunchError, ScenarioError, SwarmOptions, kill_action, run_swarm, tools
+from skein_launch.swarm import DEFAULT_BUILD, agent_name
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-MATCH_TIMEOUT_S = 60  # realtime: how long skein_ground waits for the mission readers to match
+EXIT_USAGE = 2
 
 
-def find_binary(build, name):
-    path = os.path.join(build, name)
-    if not os.path.exists(path):
-        sys.exit(f"skein_launch: {path} not found; build first (cmake --build --preset default)")
-    return path
+def say(message):
+    print(f"skein-launch: {message}", file=sys.stderr, flush=True)
 
 
-def num_agents(config):
-    # The authoritative parse happens in the processes; this only sizes the launch.
-    with open(config, encoding="utf-8") as f:
-        for line in f:
-            m = re.match(r"\s*num_agents\s*:\s*(\d+)", line)
-            if m:
-                return int(m.group(1))
-    sys.exit(f"skein_launch: {config}: no num_agents")
-
-
-def main():
+def parse_args(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--config", required=True, help="swarm scenario YAML")
     ap.add_argument("--qos", help="DDS settings YAML (default: qos.yaml next to the scenario if there is "
                                   "one, else the repository's config/qos.yaml)")
-    ap.add_argument("--build", default=os.path.join(HERE, "..", "build"), help="build directory with the binaries")
+    ap.add_argument("--build", default=DEFAULT_BUILD, help="build directory with the binaries")
     ap.add_argument("--mode", choices=["lockstep", "realtime"], default="lockstep")
     ap.add_argument("--no-netem", action="store_true", help="realtime only: agents read each other directly")
     ap.add_argument("--domain", type=int, help="DDS domain id override (isolates concurrent swarms)")
-    ap.add_argument("--out", default="out/run", help="directory for the recording, logs, CSVs and plots")
-    ap.add_argument("--steps", type=int, help="override the number of steps (writes a copy of the config)")
+    ap.add_argument("--out", default="out/run", help="directory for the recording, logs, stats, CSVs and plots")
+    ap.add_argument("--steps", type=int, help="override the scenario's number of steps (skein-ground --steps)")
     ap.add_argument("--plots", action="store_true", help="export CSVs and draw the figures")
-    ap.add_argument("--timeout", type=float, default=600.0, help="seconds before giving up")
+    ap.add_argument("--timeout", type=float, default=600.0, help="seconds before giving up (0: never)")
     ap.add_argument("--kill-agent", type=int, help="test hook: kill -9 this agent id after --kill-after s")
     ap.add_argument("--kill-after", type=float, default=2.0)
+    ap.add_argument("--kill-at-step", type=int,
+                    help="test hook: kill the agent once the recording has reached this step instead")
     ap.add_argument("--spread-ticks", action="store_true",
-                    help="realtime: stagger the agents' ticks over half a period (skein_agent --tick-phase spread)")
+                    help="realtime: stagger the agents' ticks over half a period (skein-agent --tick-phase spread)")
     ap.add_argument("--rt-priority", type=int, default=0,
                     help="realtime: SCHED_FIFO priority for the agents' and netem's loops (needs CAP_SYS_NICE)")
-    ap.add_argument("--kill-at-step", type=int,
-                    help="test hook: kill the agent once netem's log reports this step instead (lockstep)")
-    ap.add_argument("--extra-agent-args", default="", help="extra arguments for every agent")
-    args = ap.parse_args()
+    ap.add_argument("--extra-agent-args", default="", help="extra arguments for every agent (shell-quoted)")
+    return ap.parse_args(argv)
 
-    build = os.path.abspath(args.build)
-    out = os.path.abspath(args.out)
-    logs = os.path.join(out, "logs")
-    os.makedirs(logs, exist_ok=True)
-    config = os.path.abspath(args.config)
-    if args.steps:
-        with open(config, encoding="utf-8") as f:
-            text = re.sub(r"(?m)^steps\s*:.*$", f"steps: {args.steps}", f.read())
-        config = os.path.join(out, "scenario.yaml")
-        with open(config, "w", encoding="utf-8") as f:
-            f.write(text)
-    if args.qos:
-        qos = os.path.abspath(args.qos)
-    else:
-        qos = os.path.join(os.path.dirname(os.path.abspath(args.config)), "qos.yaml")
-        if not os.path.exists(qos):
-            qos = os.path.join(HERE, os.pardir, "config", "qos.yaml")
-        qos = os.path.normpath(qos)
-    n = num_agents(config)
-    common = ["--config", config, "--qos", qos]
-    if args.domain is not None:
-        common += ["--domain", str(args.domain)]
-    db = os.path.join(out, "recording.sqlite")
-    for suffix in ("", "-wal", "-shm"):
-        if os.path.exists(db + suffix):
-            os.remove(db + suffix)
 
-    if shutil.which("fastdds"):
-        # Segments left by a killed run would otherwise linger.
-        subprocess.run(["fastdds", "shm", "clean"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+def options_from(args):
+    return SwarmOptions(
+        config=args.config, build=os.path.abspath(args.build), qos=args.qos, mode=args.mode, no_netem=args.no_netem,
+        domain=args.domain, out=args.out, steps=args.steps, timeout_s=args.timeout, spread_ticks=args.spread_ticks,
+        rt_priority=args.rt_priority, extra_agent_args=shlex.split(args.extra_agent_args))
 
-    procs = {}
 
-    def start(name, argv):
-        log = open(os.path.join(logs, name + ".log"), "w", encoding="utf-8")
-        procs[name] = (subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT), log)
+def kill_hooks(args):
+    if args.kill_agent is None:
+        return []
+    if args.kill_at_step is not None:
+        return [kill_action(agent_name(args.kill_agent), at_step=args.kill_at_step)]
+    return [kill_action(agent_name(args.kill_agent), after_s=args.kill_after)]
 
-    print(f"skein_launch: {n} agents, mode {args.mode}{', no netem' if args.no_netem else ''}; logs in {logs}",
-          file=sys.stderr)
-    rt = ["--rt-priority", str(args.rt_priority)] if args.rt_priority and args.mode == "realtime" else []
-    if not args.no_netem:
-        start("netem", [find_binary(build, "skein_netem"), *common, "--mode", args.mode, *rt,
-                        "--stats-json", os.path.join(out, "netem_stats.json")])
-    for i in range(1, n + 1):
-        extra = args.extra_agent_args.split() if args.extra_agent_args else []
-        argv = [find_binary(build, "skein_agent"), *common, "--id", str(i), "--mode", args.mode, *rt, *extra]
-        if args.no_netem:
-            argv.append("--no-netem")
-        if args.spread_ticks and args.mode == "realtime":
-            argv += ["--tick-phase", "spread"]
-        if args.mode == "realtime":
-            argv += ["--stats-json", os.path.join(out, f"agent_{i}_stats.json")]
-        start(f"agent_{i}", argv)
-    summary_path = os.path.join(out, "summary.json")
-    ground_out = open(summary_path, "w", encoding="utf-8")
-    ground_log = open(os.path.join(logs, "ground.log"), "w", encoding="utf-8")
-    ground = subprocess.Popen([find_binary(build, "skein_ground"), *common, "--db", db, "--mode", args.mode,
-                               "--json", "--timeout", str(args.timeout),
-                               "--expect-readers", str(n if args.no_netem else n + 1),
-                               "--match-timeout", str(MATCH_TIMEOUT_S)],
-                              stdout=ground_out, stderr=ground_log)
 
-    killed = False
+def plot(result, build):
+    """CSVs from the recording, then plot_recording.py with this interpreter."""
+    layout = result.layout
+    tools.export_csv(build, layout.db, layout.csv)
+    subprocess.run([sys.executable, os.path.join(HERE, "plot_recording.py"), "--dir", layout.csv,
+                    "--out", layout.plots], check=True)
 
-    def kill_due():
-        if args.kill_at_step is None:
-            return time.monotonic() - t0 > args.kill_after
-        try:
-            with open(os.path.join(logs, "netem.log"), encoding="utf-8") as f:
-                steps = [int(m.group(1)) for m in re.finditer(r"step (\d+)/", f.read())]
-        except OSError:
-            return False
-        return bool(steps) and max(steps) >= args.kill_at_step
-    t0 = time.monotonic()
-    rc = None
+
+def main(argv=None):
+    args = parse_args(argv)
+    options = options_from(args)
     try:
-        while rc is None:
-            rc = ground.poll()
-            if args.kill_agent and not killed and kill_due():
-                procs[f"agent_{args.kill_agent}"][0].send_signal(signal.SIGKILL)
-                killed = True
-                print(f"skein_launch: killed agent {args.kill_agent} (test hook)", file=sys.stderr)
-            if time.monotonic() - t0 > args.timeout + MATCH_TIMEOUT_S + 30:
-                ground.terminate()
-            time.sleep(0.1)
-    except KeyboardInterrupt:
-        ground.send_signal(signal.SIGINT)
-        rc = ground.wait()
-    ground_out.close()
-
-    # Give the others a moment to finish on their own, then stop them.
-    deadline = time.monotonic() + 10
-    for name, (p, log) in procs.items():
-        try:
-            p.wait(timeout=max(0.1, deadline - time.monotonic()))
-        except subprocess.TimeoutExpired:
-            p.terminate()
-    for name, (p, log) in procs.items():
-        try:
-            p.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            p.wait()
-        log.close()
-    bad = [name for name, (p, _) in procs.items()
-           if p.returncode not in (0, -signal.SIGTERM) and not (killed and name == f"agent_{args.kill_agent}")]
-
-    try:
-        with open(summary_path, encoding="utf-8") as f:
-            summary = json.load(f)
-    except (OSError, ValueError):
-        summary = None
-    if rc != 0 or summary is None:
-        print(f"skein_launch: the ground station failed (exit {rc}); see {logs}/ground.log", file=sys.stderr)
-        with open(os.path.join(logs, "ground.log"), encoding="utf-8") as f:
-            sys.stderr.write(f.read()[-3000:])
-        return 1
-    print(json.dumps(summary, indent=2))
-    if bad:
-        print(f"skein_launch: processes that exited with an error: {', '.join(bad)} (see {logs})", file=sys.stderr)
+        result = run_swarm(options, actions=kill_hooks(args))
+    except (ScenarioError, LaunchError) as e:
+        say(str(e))
+        return EXIT_USAGE
+    for line in result.report_lines():
+        say(line)
+    if result.interrupted_by is not None or not result.ground_ok:  # run_swarm has said why
+        return result.exit_code
+    print(json.dumps(result.summary, indent=2))
+    if result.failures:
+        say(f"processes that failed: {', '.join(e.name for e in result.failures)} (see {result.layout.logs})")
     if args.plots:
-        csv_dir = os.path.join(out, "csv")
-        subprocess.run([find_binary(build, "skein_ground"), "export", "--db", db, "--out", csv_dir], check=True)
-        plot = os.path.join(HERE, "plot_recording.py")
-        subprocess.run(["/usr/bin/python3", plot, "--dir", csv_dir, "--out", os.path.join(out, "plots")], check=True)
-    return 0 if not bad else 1
+        try:
+            plot(result, options.build)
+        except (LaunchError, subprocess.CalledProcessError) as e:
+            say(f"plots failed: {e}")
+            return 1
+    return result.exit_code
 
 
 if __name__ == "__main__":

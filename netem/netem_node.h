@@ -1,27 +1,44 @@
 #pragma once
-// The netem process shell: relays agents' states to their neighbours through the link model and
-// the delay model (core::LinkRelay, core::NetworkProcess), in lockstep (netem is the clock) or in
-// real time (samples held for real durations). No maths here.
+/// @file
+/// The netem process: relays agents' states to their neighbours through the link and delay models
+/// (core::LinkRelay, LinkSequencer), in lockstep (netem is the clock) or in real time (samples
+/// held for real durations, RelayQueue); applies runtime changes (ApplyNetemChange).
 
-#include <string>
+#include <memory>
 
+#include "netem/netem_options.h"
 #include "skein/config/qos.h"
 #include "skein/core/swarm_spec.h"
 
 namespace skein::netem {
 
-struct NetemOptions {
-  bool realtime = false;
-  bool continuous_delay = false;    ///< realtime: delay uniform in [0, t_max] seconds, not steps
-  double startup_timeout_s = 60.0;  ///< wait for every agent's first state
-  double agent_timeout_s = 3.0;     ///< lockstep: a live agent silent this long is presumed dead
-  std::string stats_json;           ///< write throughput/latency statistics here
-  int rt_priority = 0;              ///< realtime: SCHED_FIFO priority of the relay loop (0: off)
+/// The largest delay netem can impose [steps]: the history it keeps per agent.
+inline constexpr int kRelayHistorySteps = 32;
+
+class NetemNode {
+ public:
+  /// @throws std::invalid_argument if tau_m exceeds kRelayHistorySteps; std::runtime_error if DDS
+  /// fails.
+  NetemNode(const core::SwarmSpec& spec, const config::DdsSettings& dds,
+            const NetemOptions& options);
+  ~NetemNode();
+  NetemNode(const NetemNode&) = delete;
+  NetemNode& operator=(const NetemNode&) = delete;
+
+  /// Waits for the mission and relays until it ends or a stop is requested; writes the stats
+  /// file. @returns the exit code.
+  int Run();
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
-int RunNetem(const core::SwarmSpec& spec, const config::DdsSettings& dds, const NetemOptions& opt);
+/// skein-netem after parsing. @returns the exit code.
+int RunNetem(const NetemOptions& options);
 
-/// `skein_netem --set F`: publishes a runtime change and waits until netem has matched it.
-int PublishChange(const std::string& change_file, const config::DdsSettings& dds);
+/// `skein-netem set`: publishes the change file and waits until netem has matched it.
+/// @returns 0 once published, 1 if no running netem was found.
+int PublishChange(const SetOptions& options, const cli::DdsOptions& dds);
 
 }  // namespace skein::netem

@@ -3,57 +3,51 @@
 
 For each configuration (default: N = 16 and 64 agents on a ring, at 10 Hz and 50 Hz) it writes a
 scenario (sigma = 0.1 s or 0.02 s, t_m = 2 sigma, Bernoulli p = 0.9, uniform internal and channel
-delays, ~20 s of flight), checks that the gains are Jury-stable for the ring, starts netem + N
-agents + a ground station in realtime mode, samples every process's /proc/<pid>/stat
-(utime + stime) and /proc/<pid>/status (VmRSS, VmHWM) every 0.5 s, and afterwards reads every
-agent's --stats-json (loop jitter, late ticks, stale drops) and netem's (samples relayed).
-
-Launchers: `launch` runs ground_station/launch.py (needs skein_ground in the build dir); `own`
-starts netem and the agents itself and uses `skein_hop_bench --role mission` as the ground station,
-which publishes the mission only once every agent and netem has matched its mission reader (so the
-first tick is never late because of discovery). `auto` (default) picks `launch` when skein_ground
-exists.
+delays, ~20 s of flight, `topology: {kind: ring}`), checks that the gains are Jury-stable for the
+ring, runs netem + N agents + skein-ground in realtime mode with the skein_launch package
+(ground_station/skein_launch), samples every process's /proc/<pid>/stat (utime + stime) and
+/proc/<pid>/status (VmRSS, VmHWM) every 0.5 s, and afterwards reads every agent's stats JSON (loop
+jitter, late ticks, stale drops, accepted samples) and netem's (samples relayed).
 
 Targets reported against: 64 agents at 10 Hz with < 0.1 % deadline misses (late ticks: an agent woke
 more than one period after its tick was due); loop jitter p99 < 1 ms at 50 Hz with 16 agents.
 
-Python 3 standard library only. Every child is stopped on exit, Ctrl-C and SIGTERM included.
+Run with /usr/bin/python3 (python3-yaml, python3-psutil). Every child is stopped on exit, and on
+SIGINT, SIGTERM and SIGHUP.
 """
 import argparse
 import json
-import math
 import os
 import re
-import shutil
 import signal
-import sqlite3
 import subprocess
 import sys
 import tempfile
 import time
 
+import yaml
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.abspath(os.path.join(HERE, "..", ".."))
-LAUNCH = os.path.join(SOURCE, "ground_station", "launch.py")
+sys.path.insert(0, os.path.join(SOURCE, "ground_station"))
+
+from skein_launch import Interrupted, SwarmOptions, commands, recording, run_swarm, tools  # noqa: E402
+from skein_launch.supervisor import STOP_SIGNALS, signal_name  # noqa: E402
+
 CLK_TCK = os.sysconf("SC_CLK_TCK")
 SAMPLE_PERIOD_S = 0.5
 DEFAULT_CONFIGS = "16x10,16x50,64x10,64x50"
 MISS_TARGET_PCT = 0.1        # 64 agents at 10 Hz
 JITTER_P99_TARGET_US = 1000  # 16 agents at 50 Hz
-START_DELAY_S = 2.0          # own launcher: mission start after every reader matched
 TAIL_S = 8.0                 # after the flight: agents linger, netem drains, stats are written
 ANALYZE_TIMEOUT_S = 60.0
-NETEM_DRAIN_S = 4.0          # after the agents: netem's own end, then SIGTERM (it writes stats)
 STOP_GRACE_S = 5.0           # SIGTERM -> SIGKILL
 RELAY_MIN_FRACTION = 0.9     # of 2 N p rate samples/s, else the relay counts as broken
-
-
-class Interrupted(Exception):
-    pass
+LAUNCHER = "launcher"        # this script, which supervises the swarm
 
 
 def on_signal(signum, frame):
-    raise Interrupted(signal.Signals(signum).name)
+    raise Interrupted(signum)
 
 
 def log(msg):
@@ -64,32 +58,31 @@ def log(msg):
 
 def write_scenario(path, n, rate_hz, flight_s, k1, k2, seed):
     sigma = 1.0 / rate_hz
-    edges = ", ".join(f"[{i}, {i % n + 1}]" for i in range(1, n + 1))
     steps = int(round(flight_s * rate_hz))
+    scenario = {
+        "name": f"scale_ring{n}_{rate_hz:g}hz",
+        "num_agents": n,
+        "sigma": sigma,
+        "gains": {"k1": k1, "k2": k2},
+        "topology": {"kind": "ring"},
+        "link_model": {"kind": "bernoulli", "p": 0.9},
+        "delays": {"t_m": 2 * sigma, "internal": {"default": {"kind": "uniform"}},
+                   "channel": {"default": {"kind": "uniform"}}},
+        "formation": {"kind": "circle_consistent", "radius": 2.0, "period_steps": max(2, int(round(10 * rate_hz)))},
+        "initial": {"kind": "random", "position_range": 2.0, "velocity_range": 0.0},
+        "seed": seed,
+        "steps": steps,
+    }
     with open(path, "w", encoding="utf-8") as f:
-        f.write(f"""# written by tests/bench/swarm_scale_bench.py
-name: scale_ring{n}_{rate_hz:g}hz
-num_agents: {n}
-sigma: {sigma!r}
-gains: {{k1: {k1!r}, k2: {k2!r}}}
-edges: [{edges}]
-link_model: {{kind: bernoulli, p: 0.9}}
-delays:
-  t_m: {2 * sigma!r}
-  internal: {{default: {{kind: uniform}}}}
-  channel: {{default: {{kind: uniform}}}}
-formation: {{kind: circle_consistent, radius: 2.0, period_steps: {max(2, int(round(10 * rate_hz)))}}}
-initial: {{kind: random, position_range: 2.0, velocity_range: 0.0}}
-seed: {seed}
-steps: {steps}
-""")
+        f.write("# written by tests/bench/swarm_scale_bench.py\n")
+        yaml.safe_dump(scenario, f, sort_keys=False, default_flow_style=None)
     return steps
 
 
 def check_gains(build, scenario):
     """Jury stability of the ring with skein-analyze (delay-free part only), else a skein-sim run
     that must converge. Returns (ok, how)."""
-    analyze = os.path.join(build, "skein-analyze")
+    analyze = os.path.join(build, commands.BINARIES["analyze"])
     if os.path.exists(analyze):
         try:
             p = subprocess.run([analyze, "--config", scenario, "--json", "--skip-monte-carlo",
@@ -101,7 +94,7 @@ def check_gains(build, scenario):
                                             f"mode radius {d['mode_spectral_radius_max']:.4f}")
         except (subprocess.TimeoutExpired, ValueError, KeyError) as e:
             log(f"skein-analyze failed ({e!r}); falling back to skein-sim")
-    sim = os.path.join(build, "skein-sim")
+    sim = os.path.join(build, commands.BINARIES["sim"])
     if not os.path.exists(sim):
         return True, "not checked (no skein-analyze or skein-sim)"
     p = subprocess.run([sim, "--config", scenario, "--json", "--quiet"], stdout=subprocess.PIPE,
@@ -137,46 +130,6 @@ def machine_ticks():
         v = [int(x) for x in f.readline().split()[1:]]
     idle = v[3] + (v[4] if len(v) > 4 else 0)
     return sum(v) - idle, sum(v)
-
-
-def children_of(root):
-    """Every descendant pid of `root`, with its role name from the command line."""
-    parent = {}
-    for d in os.listdir("/proc"):
-        if not d.isdigit():
-            continue
-        try:
-            with open(f"/proc/{d}/stat", encoding="ascii") as f:
-                s = f.read()
-            parent[int(d)] = int(s[s.rindex(")") + 2:].split()[1])
-        except (OSError, ValueError, IndexError):
-            pass
-    out, frontier = {}, [root]
-    while frontier:
-        p = frontier.pop()
-        for c, pp in parent.items():
-            if pp == p and c not in out:
-                out[c] = role_of(c)
-                frontier.append(c)
-    return out
-
-
-def role_of(pid):
-    try:
-        with open(f"/proc/{pid}/cmdline", "rb") as f:
-            argv = [a.decode(errors="replace") for a in f.read().split(b"\0") if a]
-    except OSError:
-        return None
-    if not argv:
-        return None
-    exe = os.path.basename(argv[0])
-    if exe == "skein_agent" and "--id" in argv:
-        return "agent_" + argv[argv.index("--id") + 1]
-    if exe == "skein_netem":
-        return "netem"
-    if exe in ("skein_ground", "skein_hop_bench"):
-        return "ground"
-    return None
 
 
 class Sampler:
@@ -219,117 +172,10 @@ class Sampler:
 
 # ---- one configuration ---------------------------------------------------------------------------
 
-class Run:
-    """The processes of one configuration; stop() ends every one of them."""
-
-    def __init__(self):
-        self.popens = []  # (name, Popen, log file)
-        self.files = []
-        self.sigkilled = []
-
-    def start(self, name, argv, log_path, stdout_path=None):
-        logf = open(log_path, "w", encoding="utf-8")
-        out = logf
-        if stdout_path:
-            out = open(stdout_path, "w", encoding="utf-8")
-            self.files.append(out)
-        # A session of its own: a Ctrl-C reaches only this script, which then stops the children.
-        p = subprocess.Popen(argv, stdout=out, stderr=logf, start_new_session=True)
-        self.popens.append((name, p, logf))
-        return p
-
-    def pids(self):
-        out = {}
-        for name, p, _ in self.popens:
-            if p.poll() is None:
-                out[p.pid] = role_of(p.pid) or ("launcher" if name == "launcher" else None)
-                if name == "launcher":
-                    out.update(children_of(p.pid))
-        return out
-
-    def stop(self):
-        saved = {s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGTERM)}
-        try:
-            self._stop()
-        finally:
-            for s, h in saved.items():
-                signal.signal(s, h)
-
-    def _stop(self):
-        targets = set()
-        for name, p, _ in self.popens:
-            if p.poll() is None:
-                targets.add(p.pid)
-                targets.update(children_of(p.pid))
-        # netem first: on SIGTERM it still writes its statistics; the rest right after.
-        netem = [pid for pid in targets if role_of(pid) == "netem"]
-        for group in (netem, [pid for pid in targets if pid not in netem]):
-            for pid in group:
-                try:
-                    os.kill(pid, signal.SIGTERM)
-                except ProcessLookupError:
-                    pass
-            deadline = time.monotonic() + STOP_GRACE_S
-            while time.monotonic() < deadline and any(alive(pid) for pid in group):
-                for _, p, _ in self.popens:
-                    p.poll()
-                time.sleep(0.05)
-        for pid in targets:
-            if alive(pid):
-                # A process killed inside Fast DDS may leave an SHM port lock held (see README).
-                self.sigkilled.append(role_of(pid) or str(pid))
-                try:
-                    os.kill(pid, signal.SIGKILL)
-                except ProcessLookupError:
-                    pass
-        for _, p, logf in self.popens:
-            try:
-                p.wait(timeout=5)
-            except subprocess.TimeoutExpired:
-                pass
-            logf.close()
-        for f in self.files:
-            f.close()
-
-
-def alive(pid):
-    try:
-        with open(f"/proc/{pid}/stat", encoding="ascii") as f:
-            s = f.read()
-        return s[s.rindex(")") + 2] != "Z"
-    except OSError:
-        return False
-
-
-def shm_clean():
-    if shutil.which("fastdds"):
-        subprocess.run(["fastdds", "shm", "clean"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                       timeout=30)
-
-
-def read_json(path):
-    try:
-        with open(path, encoding="utf-8") as f:
-            return json.load(f)
-    except (OSError, ValueError):
-        return None
-
-
-def mission_start_from_recording(db):
-    try:
-        con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
-        row = con.execute("SELECT value FROM meta WHERE key = 'mission_start_time_ns'").fetchone()
-        con.close()
-        return int(row[0]) if row else None
-    except (sqlite3.Error, ValueError):
-        return None
-
-
 def run_config(args, n, rate_hz, index, work):
     name = f"N{n}@{rate_hz:g}Hz"
     out = os.path.join(work, f"ring{n}_{rate_hz:g}hz")
-    logs = os.path.join(out, "logs")
-    os.makedirs(logs, exist_ok=True)
+    os.makedirs(out, exist_ok=True)
     scenario = os.path.join(out, "scenario.yaml")
     sigma = 1.0 / rate_hz
     steps = write_scenario(scenario, n, rate_hz, args.flight_s, args.k1, args.k2, seed=1000 + index)
@@ -342,102 +188,60 @@ def run_config(args, n, rate_hz, index, work):
         result["errors"].append("gains not stable for this ring: " + how)
         return result
 
-    shm_clean()
-    domain = args.domain + index
-    common = ["--config", scenario, "--qos", args.qos, "--domain", str(domain)]
-    build = args.build
-    launcher = args.launcher
-    result["launcher"] = launcher
-    result["sched_fifo_priority"] = args.chrt if launcher == "own" else 0
     result["loop_rt_priority"] = args.rt_priority
     result["spread_ticks"] = args.spread_ticks
     with open("/proc/loadavg", encoding="ascii") as f:
         result["loadavg_before"] = f.read().split()[:3]
-    run = Run()
-    sampler = Sampler()
-    start_ns = None
     budget_s = args.startup_s + steps * sigma + TAIL_S
+    options = SwarmOptions(config=scenario, build=args.build, qos=args.qos, mode="realtime",
+                           domain=args.domain + index, out=out, timeout_s=budget_s, spread_ticks=args.spread_ticks,
+                           rt_priority=args.rt_priority, grace_s=STOP_GRACE_S)
+    sampler = Sampler()
+    next_sample = [time.monotonic()]
+
+    def sample(run):
+        if time.monotonic() >= next_sample[0]:
+            sampler.sample({**{pid: role for role, pid in run.pids().items()}, os.getpid(): LAUNCHER})
+            next_sample[0] += SAMPLE_PERIOD_S
+
     t_begin = time.monotonic()
-    try:
-        if launcher == "launch":
-            p = run.start("launcher", [sys.executable, LAUNCH, *common, "--build", build, "--mode", "realtime",
-                                       "--out", out, "--timeout", str(budget_s),
-                                       *(["--rt-priority", str(args.rt_priority)] if args.rt_priority else []),
-                                       *(["--spread-ticks"] if args.spread_ticks else [])],
-                          os.path.join(logs, "launcher.log"), stdout_path=os.path.join(out, "summary.json"))
-            waiters = [p]
-        else:
-            rt = ["chrt", "-f", str(args.chrt)] if args.chrt else []
-            loop_rt = ["--rt-priority", str(args.rt_priority)] if args.rt_priority else []
-            phase = ["--tick-phase", "spread"] if args.spread_ticks else []
-            run.start("netem", [*rt, os.path.join(build, "skein_netem"), *common, "--mode", "realtime", *loop_rt,
-                                "--startup-timeout", str(args.startup_s + START_DELAY_S + 5),
-                                "--stats-json", os.path.join(out, "netem_stats.json")],
-                      os.path.join(logs, "netem.log"))
-            waiters = []
-            for i in range(1, n + 1):
-                waiters.append(run.start(f"agent_{i}", [
-                    *rt, os.path.join(build, "skein_agent"), *common, "--id", str(i), "--mode", "realtime", *loop_rt, *phase,
-                    "--mission-timeout", str(args.startup_s + START_DELAY_S + 5),
-                    "--stats-json", os.path.join(out, f"agent_{i}_stats.json")],
-                    os.path.join(logs, f"agent_{i}.log")))
-            mission_out = os.path.join(out, "mission.out")
-            run.start("ground", [os.path.join(build, "skein_hop_bench"), "--role", "mission", *common,
-                                 "--expect-readers", str(n + 1), "--start-delay", str(START_DELAY_S),
-                                 "--match-timeout", str(args.startup_s)],
-                      os.path.join(logs, "ground.log"), stdout_path=mission_out)
-        next_sample = time.monotonic()
-        while True:
-            now = time.monotonic()
-            if now >= next_sample:
-                sampler.sample(run.pids())
-                next_sample += SAMPLE_PERIOD_S
-            if start_ns is None and launcher == "own":
-                with open(mission_out, encoding="utf-8") as f:
-                    m = re.search(r"start_time_ns (\d+)", f.read())
-                if m:
-                    start_ns = int(m.group(1))
-                    budget_s = (start_ns - time.time_ns()) * 1e-9 + (now - t_begin) + steps * sigma + TAIL_S
-            if all(w.poll() is not None for w in waiters):
-                break
-            if now - t_begin > budget_s:
-                result["errors"].append(f"not finished within {budget_s:.0f} s; stopped")
-                break
-            time.sleep(max(0.0, min(0.05, next_sample - time.monotonic())))
-        # netem finishes (and writes its stats) tau_m + 4 steps after the last one, later if it has a
-        # backlog of held samples to write.
-        deadline = time.monotonic() + NETEM_DRAIN_S
-        while time.monotonic() < deadline and not os.path.exists(os.path.join(out, "netem_stats.json")):
-            time.sleep(0.05)
-    finally:
-        run.stop()
-    if run.sigkilled:
-        result["errors"].append(f"needed SIGKILL: {', '.join(run.sigkilled[:10])}")
+    swarm = run_swarm(options, on_poll=sample, log=log)
     result["wall_s"] = time.monotonic() - t_begin
-    if launcher == "own":
-        with open(os.path.join(logs, "ground.log"), encoding="utf-8") as f:
-            m = re.search(r"published to (\d+) readers after ([\d.]+) s", f.read())
-        if m:
-            result["mission_readers_matched"] = int(m.group(1))
-            result["discovery_s"] = float(m.group(2))
-            if int(m.group(1)) == 0:
-                result["errors"].append(f"no participant discovered on domain {domain} within {args.startup_s:g} s "
-                                        "(a stale Fast DDS SHM port lock? try another --domain)")
-    if launcher == "launch":
-        start_ns = mission_start_from_recording(os.path.join(out, "recording.sqlite"))
-        summary = read_json(os.path.join(out, "summary.json"))
-        if summary:
-            result["ground_summary"] = summary
+    result["errors"] += swarm_errors(swarm, budget_s)
+    start_ns = recording.mission_start_ns(swarm.layout.db)
+    if swarm.summary:
+        result["ground_summary"] = swarm.summary
     result["mission_start_time_ns"] = start_ns
     with open("/proc/loadavg", encoding="ascii") as f:
         result["loadavg_after"] = f.read().split()[:3]
-    summarize(result, sampler, out, n, start_ns, steps * sigma)
+    summarize(result, sampler, swarm, start_ns, steps * sigma)
+    if swarm.interrupted_by is not None:
+        result["interrupted_by"] = swarm.interrupted_by
     return result
 
 
-def summarize(result, sampler, out, n, start_ns, flight_s):
+def swarm_errors(swarm, budget_s):
+    """What went wrong with the processes themselves, from the launcher's result."""
+    errors = []
+    if swarm.interrupted_by is not None:
+        errors.append(f"interrupted by {signal_name(swarm.interrupted_by)}")
+    elif swarm.timed_out:
+        errors.append(f"not finished within {budget_s:.0f} s; stopped")
+    elif not swarm.ground_ok:
+        status = swarm.ground.status() if swarm.ground else "did not run"
+        errors.append(f"the ground station failed ({status}; see {swarm.layout.log('ground')})")
+    if swarm.failures:
+        errors.append("died: " + ", ".join(f"{e.name} ({e.status()})" for e in swarm.failures[:10]))
+    if swarm.sigkilled:
+        # A process killed inside Fast DDS may leave an SHM port lock held (see README).
+        errors.append(f"needed SIGKILL: {', '.join(swarm.sigkilled[:10])}")
+    return errors
+
+
+def summarize(result, sampler, swarm, start_ns, flight_s):
+    n = result["num_agents"]
     # Agents' own statistics.
-    stats = [read_json(os.path.join(out, f"agent_{i}_stats.json")) for i in range(1, n + 1)]
+    stats = [swarm.agent_stats[i] for i in range(1, n + 1)]
     missing = [i + 1 for i, s in enumerate(stats) if s is None]
     stats = [s for s in stats if s is not None]
     if missing:
@@ -458,24 +262,16 @@ def summarize(result, sampler, out, n, start_ns, flight_s):
             "stale_drops_per_agent_max": max(s["stale_drops"] for s in stats),
             "rejected": sum(s["rejected"] for s in stats),
         }
-    # Did the relay work? Agents' final log line counts the neighbour samples they accepted.
-    accepted = []
-    for i in range(1, n + 1):
-        try:
-            with open(os.path.join(out, "logs", f"agent_{i}.log"), encoding="utf-8", errors="replace") as f:
-                m = re.findall(r"final counters: accepted (\d+)", f.read())
-            if m:
-                accepted.append(int(m[-1]))
-        except OSError:
-            pass
+    # Did the relay work? Every agent counts the neighbour samples it accepted.
+    accepted = [s["verdicts"]["accepted"] for s in stats]
     if accepted:
         deaf = sum(1 for a in accepted if a == 0)
-        result.setdefault("agents", {})["accepted_samples"] = sum(accepted)
+        result["agents"]["accepted_samples"] = sum(accepted)
         result["agents"]["agents_without_samples"] = deaf
         if deaf:
             result["errors"].append(f"{deaf} of {len(accepted)} agents accepted no neighbour sample at all")
     expected = 2 * n * result["p"] * result["rate_hz"]  # ring: 2 directed channels per agent
-    netem = read_json(os.path.join(out, "netem_stats.json"))
+    netem = swarm.netem_stats
     if netem:
         result["netem"] = dict(netem)
         result["netem"]["samples_per_s_flight"] = netem["relayed"] / flight_s
@@ -509,7 +305,7 @@ def summarize(result, sampler, out, n, start_ns, flight_s):
             "rss_mb_mean": sum(a["rss_mb_mean"] for a in agents) / len(agents),
             "rss_mb_max": max(a["rss_mb_max"] for a in agents),
         }
-    for role in ("netem", "ground", "launcher"):
+    for role in ("netem", "ground", LAUNCHER):
         if role in per:
             res[role] = per[role]
     total = sum(v["cpu_pct_mean"] for v in per.values())
@@ -528,16 +324,12 @@ def fmt(v, spec=".1f"):
 
 def print_config(r):
     print(f"\n== {r['name']}: ring of {r['num_agents']}, sigma {r['sigma_s']:g} s, t_m {r['t_m_s']:g} s, "
-          f"p {r['p']}, {r['steps']} steps ({r['flight_s']:.0f} s), launcher {r.get('launcher', '-')}"
-          f"{', SCHED_FIFO ' + str(r['sched_fifo_priority']) if r.get('sched_fifo_priority') else ''}"
+          f"p {r['p']}, {r['steps']} steps ({r['flight_s']:.0f} s)"
           f"{', loop threads SCHED_FIFO ' + str(r['loop_rt_priority']) if r.get('loop_rt_priority') else ''}"
           f"{', ticks spread' if r.get('spread_ticks') else ''}, "
           f"wall {r.get('wall_s', 0):.0f} s ==")
     print(f"gains: {r.get('gain_check', '-')}; load average before/after: "
           f"{' '.join(r.get('loadavg_before', []))} / {' '.join(r.get('loadavg_after', []))}")
-    if "discovery_s" in r:
-        print(f"discovery: {r['mission_readers_matched']}/{r['num_agents'] + 1} mission readers matched after "
-              f"{r['discovery_s']:.1f} s (mission published then, start {START_DELAY_S:g} s later)")
     a = r.get("agents")
     if a and a.get("ticks"):  # no ticks (e.g. the mission never started): nothing to print
         print(f"deadline misses: {a['late_ticks']} of {a['ticks']} ticks = {a['deadline_miss_pct']:.3f} %"
@@ -554,7 +346,7 @@ def print_config(r):
         g = res["agent"]
         print(f"{'agent (x' + str(g['count']) + ')':<14}{g['cpu_pct_mean']:>12.1f}{g['cpu_pct_max']:>12.1f}"
               f"{g['rss_mb_mean']:>13.1f}{g['rss_mb_max']:>12.1f}")
-    for role in ("netem", "ground", "launcher"):
+    for role in ("netem", "ground", LAUNCHER):
         if role in res:
             g = res[role]
             print(f"{role:<14}{g['cpu_pct_mean']:>12.1f}{g['cpu_pct_max']:>12.1f}{g['rss_mb_mean']:>13.1f}"
@@ -594,8 +386,9 @@ def print_summary(results, tgts):
     for r in results:
         a, res, nm = r.get("agents") or {}, r.get("resources", {}), r.get("netem") or {}
         ag, ne = res.get("agent", {}), res.get("netem", {})
-        print(f"{r['name']:<12}{fmt(a.get('deadline_miss_pct'), '.3f'):>9}{fmt(a.get('jitter_p50_us_median'), '.0f'):>9}"
-              f"{fmt(a.get('jitter_p99_us_worst'), '.0f'):>9}{fmt(a.get('jitter_max_us'), '.0f'):>10}"
+        print(f"{r['name']:<12}{fmt(a.get('deadline_miss_pct'), '.3f'):>9}"
+              f"{fmt(a.get('jitter_p50_us_median'), '.0f'):>9}{fmt(a.get('jitter_p99_us_worst'), '.0f'):>9}"
+              f"{fmt(a.get('jitter_max_us'), '.0f'):>10}"
               f"{fmt(ag.get('cpu_pct_mean')):>12}{fmt(ne.get('cpu_pct_mean')):>12}"
               f"{fmt(ag.get('rss_mb_max')):>11}{fmt(ne.get('rss_mb_max')):>11}"
               f"{fmt(nm.get('samples_per_s_flight'), '.0f'):>13}")
@@ -608,33 +401,29 @@ def print_summary(results, tgts):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.environ.get("SKEIN_BUILD_DIR", os.path.join(SOURCE, "build")),
-                    help="build directory with skein_agent, skein_netem, skein_hop_bench (and skein_ground)")
+                    help="build directory with skein-agent, skein-netem and skein-ground (and skein-analyze)")
     ap.add_argument("--qos", default=os.path.join(SOURCE, "config", "qos.yaml"), help="DDS settings YAML")
     ap.add_argument("--configs", default=DEFAULT_CONFIGS, help="comma-separated NxRATE_HZ (default %(default)s)")
     ap.add_argument("--flight-s", type=float, default=20.0, help="seconds of flight per configuration")
     ap.add_argument("--startup-s", type=float, default=25.0,
                     help="seconds allowed from the first process to the mission start")
-    ap.add_argument("--launcher", choices=["auto", "launch", "own"], default="auto")
     ap.add_argument("--domain", type=int, default=90, help="DDS domain of the first configuration (+1 each)")
     ap.add_argument("--k1", type=float, default=1.0, help="gain on the position error [1/s^2]")
     ap.add_argument("--k2", type=float, default=1.5, help="gain on the velocity error [1/s]")
     ap.add_argument("--spread-ticks", action="store_true",
-                    help="stagger the agents' ticks over half a period (skein_agent --tick-phase spread)")
+                    help="stagger the agents' ticks over half a period (skein-agent --tick-phase spread)")
     ap.add_argument("--rt-priority", type=int, default=0,
                     help="SCHED_FIFO priority for the agents' and netem's loop threads only (--rt-priority)")
-    ap.add_argument("--chrt", type=int, default=0,
-                    help="own launcher: run netem and the agents under SCHED_FIFO at this priority (chrt -f)")
     ap.add_argument("--json", help="write all results as JSON to this file")
     ap.add_argument("--work", help="directory for scenarios, logs and stats (default: a new temp dir)")
     args = ap.parse_args()
     args.build = os.path.abspath(args.build)
     args.qos = os.path.abspath(args.qos)
-    if args.launcher == "auto":
-        args.launcher = "launch" if os.path.exists(os.path.join(args.build, "skein_ground")) else "own"
-    need = ["skein_agent", "skein_netem", "skein_ground" if args.launcher == "launch" else "skein_hop_bench"]
-    for b in need:
-        if not os.path.exists(os.path.join(args.build, b)):
-            sys.exit(f"swarm_scale_bench: {os.path.join(args.build, b)} not found (--build)")
+    for role in ("agent", "netem", "ground"):
+        try:
+            commands.binary(args.build, role)
+        except commands.LaunchError as e:
+            sys.exit(f"swarm_scale_bench: {e} (--build)")
     configs = []
     for c in args.configs.split(","):
         m = re.fullmatch(r"\s*(\d+)x(\d+(?:\.\d+)?)\s*", c)
@@ -645,8 +434,8 @@ def main():
     os.makedirs(work, exist_ok=True)
     log(f"work dir {work}")
 
-    signal.signal(signal.SIGTERM, on_signal)
-    signal.signal(signal.SIGINT, on_signal)
+    for s in STOP_SIGNALS:
+        signal.signal(s, on_signal)
     results = []
     try:
         for k, (n, rate) in enumerate(configs):
@@ -655,6 +444,8 @@ def main():
             results.append(r)
             print_config(r)
             sys.stdout.flush()
+            if r.get("interrupted_by"):
+                raise Interrupted(r["interrupted_by"])
     except Interrupted as e:
         log(f"interrupted ({e}); every child has been stopped; partial results below")
     tgts = targets(results)
@@ -663,7 +454,7 @@ def main():
         with open(args.json, "w", encoding="utf-8") as f:
             json.dump({"bench": "swarm_scale_bench", "cpus": os.cpu_count(), "work": work,
                        "configs": results, "targets": tgts}, f, indent=2)
-    shm_clean()
+    tools.clean_shm()
     return 0 if results and all(not r["errors"] for r in results) else 1
 
 

@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <regex>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -475,8 +477,144 @@ TEST(BadInput, DeploymentVelocityNotTowardTarget) {
 TEST(BadInput, MissingRequiredKey) {
   ExpectError("sigma: 0.2\n" + std::string(kRing),
               R"(^scenario\.yaml:1:1: num_agents: required key 'num_agents' is missing$)");
-  ExpectError(kHead, R"(^scenario\.yaml:1:1: edges: required key 'edges' is missing$)");
+  ExpectError(kHead,
+              R"(^scenario\.yaml:1:1: edges: required key 'edges' \(or 'topology'\) is missing$)");
   ExpectError("", R"(^scenario\.yaml: the document must be a map of scenario keys, found null$)");
+}
+
+// ---- Topology generators (topology: instead of edges:) ---------------------------------------
+
+// A scenario of `num_agents` agents whose graph is `topology` (on line 3).
+std::string WithTopology(int num_agents, const std::string& topology) {
+  return "num_agents: " + std::to_string(num_agents) + "\nsigma: 0.2\ntopology: " + topology + "\n";
+}
+
+std::vector<int> Degrees(const SwarmSpec& spec) {
+  std::vector<int> degree(static_cast<std::size_t>(spec.num_agents), 0);
+  for (const core::Edge& e : spec.edges) {
+    ++degree[static_cast<std::size_t>(e.i)];
+    ++degree[static_cast<std::size_t>(e.j)];
+  }
+  return degree;
+}
+
+TEST(TopologyInScenario, RingIsThePaperRing) {
+  // Given the paper's 4 agents with `topology: {kind: ring}`, then the edges are those that
+  // paper_fixed.yaml lists, in its order.
+  ExpectRing(ParseSwarmSpec(WithTopology(4, "{kind: ring}"), kSource));
+  EXPECT_EQ(ParseSwarmSpec(WithTopology(4096, "{kind: ring}"), kSource).edges.size(), 4096u);
+}
+
+TEST(TopologyInScenario, EachKindParses) {
+  EXPECT_EQ(ParseSwarmSpec(WithTopology(6, "{kind: complete}"), kSource).edges.size(), 15u);
+  // 3 x 4: 3 rows of 3 edges + 2 x 4 vertical = 17; wrapped, every row and column is a ring: 24.
+  EXPECT_EQ(
+      ParseSwarmSpec(WithTopology(12, "{kind: grid, rows: 3, cols: 4}"), kSource).edges.size(),
+      17u);
+  EXPECT_EQ(ParseSwarmSpec(WithTopology(12, "{kind: grid, rows: 3, cols: 4, wrap: false}"), kSource)
+                .edges.size(),
+            17u);
+  EXPECT_EQ(ParseSwarmSpec(WithTopology(12, "{kind: grid, rows: 3, cols: 4, wrap: true}"), kSource)
+                .edges.size(),
+            24u);
+  const SwarmSpec regular =
+      ParseSwarmSpec(WithTopology(256, "{kind: random_regular, degree: 6}"), kSource);
+  EXPECT_EQ(regular.edges.size(), 768u);
+  for (int d : Degrees(regular)) EXPECT_EQ(d, 6);
+}
+
+TEST(TopologyInScenario, RandomRegularSeed) {
+  const auto edges_of = [](const std::string& topology) {
+    std::vector<std::pair<int, int>> out;
+    for (const core::Edge& e : ParseSwarmSpec(WithTopology(64, topology), kSource).edges) {
+      out.emplace_back(e.i, e.j);
+    }
+    return out;
+  };
+  // The default is the benchmarks' graph seed 0x5eed0006 = 1592590342, not the scenario's seed.
+  const auto by_default = edges_of("{kind: random_regular, degree: 4}");
+  EXPECT_EQ(by_default, edges_of("{kind: random_regular, degree: 4, seed: 1592590342}"));
+  EXPECT_NE(by_default, edges_of("{kind: random_regular, degree: 4, seed: 7}"));
+  EXPECT_EQ(by_default, edges_of("{kind: random_regular, degree: 4}\nseed: 7"));
+}
+
+TEST(TopologyInScenario, ChannelOverridesSeeTheGeneratedEdges) {
+  const std::string delays = "delays:\n  t_m: 0.4\n  channel:\n    per_link:\n      - ";
+  const SwarmSpec spec = ParseSwarmSpec(
+      WithTopology(4, "{kind: ring}") + delays + "{from: 1, to: 4, kind: fixed, steps: 1}\n",
+      kSource);
+  ASSERT_EQ(spec.delays.channel_per_link.size(), 1u);
+  EXPECT_EQ(spec.delays.channel_per_link[0].to, 3);
+  ExpectError(WithTopology(4, "{kind: ring}") + delays + "{from: 1, to: 3, kind: uniform}\n",
+              R"(^scenario\.yaml:8:9: delays\.channel\.per_link\[0\]: channel 1 -> 3 is not a )"
+              R"(link of the base graph)");
+}
+
+TEST(TopologyInScenario, ShippedScaleScenarios) {
+  const SwarmSpec ring = LoadShipped("scale_ring_4096.yaml");
+  EXPECT_EQ(ring.num_agents, 4096);
+  EXPECT_EQ(ring.edges.size(), 4096u);
+  for (int d : Degrees(ring)) EXPECT_EQ(d, 2);
+  const SwarmSpec regular = LoadShipped("scale_random_regular_256.yaml");
+  EXPECT_EQ(regular.num_agents, 256);
+  EXPECT_EQ(regular.edges.size(), 768u);
+  for (int d : Degrees(regular)) EXPECT_EQ(d, 6);
+}
+
+TEST(TopologyInScenario, EdgesAndTopologyBothRefused) {
+  ExpectError(WithRing("topology: {kind: ring}\n"),
+              R"(^scenario\.yaml:4:11: topology: give either 'edges' or 'topology', not both$)");
+}
+
+TEST(TopologyInScenario, BadKindOrKeysRefused) {
+  ExpectError(WithTopology(4, "5"), R"(^scenario\.yaml:3:11: topology: expected a map, found '5')");
+  ExpectError(WithTopology(4, "{kind: star}"),
+              R"(^scenario\.yaml:3:18: topology\.kind: unknown kind 'star' \(allowed: ring, )"
+              R"(complete, grid, random_regular\))");
+  ExpectError(WithTopology(4, "{degree: 3}"),
+              R"(^scenario\.yaml:3:11: topology\.kind: required key 'kind' is missing$)");
+  ExpectError(WithTopology(4, "{kind: ring, degree: 3}"),
+              R"(^scenario\.yaml:3:24: topology\.degree: unknown key 'degree' for topology kind )"
+              R"('ring' \(allowed: kind\))");
+  ExpectError(
+      WithTopology(4, "{kind: grid, rows: 2, cols: 2, seed: 1}"),
+      R"(^scenario\.yaml:3:42: topology\.seed: unknown key 'seed' for topology kind 'grid' )"
+      R"(\(allowed: kind, rows, cols, wrap\))");
+}
+
+TEST(TopologyInScenario, BadGridRefused) {
+  ExpectError(WithTopology(4, "{kind: grid, cols: 2}"),
+              R"(^scenario\.yaml:3:11: topology\.rows: required key 'rows' is missing$)");
+  ExpectError(WithTopology(4, "{kind: grid, rows: 0, cols: 2}"),
+              R"(^scenario\.yaml:3:30: topology\.rows: must be >= 1, got 0$)");
+  ExpectError(WithTopology(4, "{kind: grid, rows: 2, cols: 2.5}"),
+              R"(^scenario\.yaml:3:39: topology\.cols: expected an integer, found '2\.5'$)");
+  ExpectError(WithTopology(4, "{kind: grid, rows: 2, cols: 2, wrap: maybe}"),
+              R"(^scenario\.yaml:3:48: topology\.wrap: expected true or false, found 'maybe'$)");
+  ExpectError(WithTopology(10, "{kind: grid, rows: 3, cols: 3}"),
+              R"(^scenario\.yaml:3:11: topology: grid: rows x cols = 3 x 3 = 9, but )"
+              R"(num_agents = 10$)");
+}
+
+TEST(TopologyInScenario, BadRandomRegularRefused) {
+  ExpectError(WithTopology(64, "{kind: random_regular}"),
+              R"(^scenario\.yaml:3:11: topology\.degree: required key 'degree' is missing$)");
+  ExpectError(WithTopology(64, "{kind: random_regular, degree: 0}"),
+              R"(^scenario\.yaml:3:42: topology\.degree: must be >= 1, got 0$)");
+  ExpectError(WithTopology(64, "{kind: random_regular, degree: 17}"),
+              R"(^scenario\.yaml:3:42: topology\.degree: must be <= 16, got 17$)");
+  ExpectError(WithTopology(64, "{kind: random_regular, degree: 6, seed: -3}"),
+              R"(^scenario\.yaml:3:51: topology\.seed: expected a non-negative integer, )"
+              R"(found '-3'$)");
+  ExpectError(WithTopology(65, "{kind: random_regular, degree: 6}"),
+              R"(^scenario\.yaml:3:11: topology: random_regular: num_agents must be even \(a )"
+              R"(union of perfect matchings\), got 65$)");
+  ExpectError(WithTopology(18, "{kind: random_regular, degree: 16}"),
+              R"(^scenario\.yaml:3:11: topology: random_regular: no perfect matching without a )"
+              R"(repeated edge in 100000 shuffles)");
+  ExpectError(
+      WithTopology(10000, "{kind: complete}"),
+      R"(^scenario\.yaml:3:11: topology: complete: num_agents must be <= 8192, got 10000$)");
 }
 
 TEST(BadInput, YamlSyntaxError) {

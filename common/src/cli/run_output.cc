@@ -82,31 +82,33 @@ void LinksCsvWriter::WriteRow(const LinkRow& row) {
   out_ << '\n';
 }
 
-void WriteSummaryJson(JsonWriter& w, const core::SimulationSummary& s) {
-  w.BeginObject();
-  w.Key("steps");
-  w.Integer(s.steps);
-  w.Key("num_agents");
-  w.Integer(s.num_agents);
-  w.Key("tail_start_step");
-  w.Integer(s.tail_start_step);
-  w.Key("rms_error_tail_m");
-  w.Number(s.rms_error_tail_m);
-  w.Key("max_error_tail_m");
-  w.Number(s.max_error_tail_m);
-  w.Key("max_error_m");
-  w.Number(s.max_error_m);
-  w.Key("final_rms_error_m");
-  w.Number(s.final_rms_error_m);
-  w.Key("tail_growth_per_step");
-  w.Number(s.tail_growth_per_step);
-  w.Key("diverged");
-  w.Bool(s.diverged);
-  w.Key("divergence_step");
-  w.Integer(s.divergence_step);
-  w.Key("links_alive_fraction");
-  w.Number(s.links_alive_fraction);
-  w.EndObject();
+nlohmann::json SummaryToJson(const core::SimulationSummary& s) {
+  return {{"steps", s.steps},
+          {"num_agents", s.num_agents},
+          {"tail_start_step", s.tail_start_step},
+          {"rms_error_tail_m", s.rms_error_tail_m},
+          {"max_error_tail_m", s.max_error_tail_m},
+          {"max_error_m", s.max_error_m},
+          {"final_rms_error_m", s.final_rms_error_m},
+          {"tail_growth_per_step", s.tail_growth_per_step},
+          {"diverged", s.diverged},
+          {"divergence_step", s.divergence_step},
+          {"links_alive_fraction", s.links_alive_fraction}};
+}
+
+nlohmann::json VerdictsToJson(const core::SampleCounters& c) {
+  nlohmann::json out = nlohmann::json::object();
+  for (int k = 0; k < core::kNumSampleVerdicts; ++k) {
+    const auto v = static_cast<core::SampleVerdict>(k);
+    out[std::string(core::VerdictName(v))] = c[v];
+  }
+  return out;
+}
+
+void WriteJsonFile(const std::string& path, const nlohmann::json& value) {
+  std::ofstream out(path);
+  out << value.dump(2) << '\n';
+  if (!out.flush()) throw std::runtime_error("cannot write '" + path + "'");
 }
 
 std::string FormatSummary(const core::SimulationSummary& s) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -13,6 +14,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "skein/core/topology_generator.h"
 #include "yaml_reader.h"
 
 namespace skein::config {
@@ -69,9 +71,9 @@ class Parser : private internal::Reader {
     if (!root.IsMap()) {
       Fail(top, "the document must be a map of scenario keys, found " + Describe(root));
     }
-    CheckKeys(top, {"name", "num_agents", "sigma", "gains", "edges", "link_model", "delays",
-                    "formation", "deployment", "delay_compensated", "initial", "seed", "steps",
-                    "divergence_threshold"});
+    CheckKeys(top, {"name", "num_agents", "sigma", "gains", "edges", "topology", "link_model",
+                    "delays", "formation", "deployment", "delay_compensated", "initial", "seed",
+                    "steps", "divergence_threshold"});
     core::SwarmSpec spec;
     if (auto item = Find(top, "name")) spec.name = String(*item);
     {
@@ -80,7 +82,7 @@ class Parser : private internal::Reader {
     }
     spec.sigma_s = Positive(Require(top, "sigma"));
     if (auto item = Find(top, "gains")) ParseGains(*item, spec.gains);
-    ParseEdges(Require(top, "edges"), spec);
+    ParseGraph(top, spec);
     if (auto item = Find(top, "link_model")) ParseLinkModel(*item, spec.link);
     if (auto item = Find(top, "delays")) ParseDelays(*item, spec);
     if (auto item = Find(top, "formation")) ParseFormation(*item, spec.num_agents, spec.formation);
@@ -148,6 +150,54 @@ class Parser : private internal::Reader {
     CheckKeys(map, {"k1", "k2"});
     if (auto item = Find(map, "k1")) gains.k1 = Number(*item);
     if (auto item = Find(map, "k2")) gains.k2 = Number(*item);
+  }
+
+  /// The base graph: exactly one of `edges` (listed) and `topology` (generated).
+  void ParseGraph(const Item& top, core::SwarmSpec& spec) const {
+    const std::optional<Item> edges = Find(top, "edges");
+    const std::optional<Item> topology = Find(top, "topology");
+    if (edges && topology) {
+      Fail(*topology, "give either 'edges' or 'topology', not both");
+    }
+    if (edges) {
+      ParseEdges(*edges, spec);
+    } else if (topology) {
+      spec.edges = GenerateTopology(*topology, spec.num_agents);
+    } else {
+      Fail(top.mark, "edges", "required key 'edges' (or 'topology') is missing");
+    }
+  }
+
+  /// The edges of a `topology: {kind: ...}` generator (skein/core/topology_generator.h).
+  std::vector<core::Edge> GenerateTopology(const Item& map, int num_agents) const {
+    using K = core::TopologyGeneratorSpec::Kind;
+    core::TopologyGeneratorSpec topology;
+    const std::string kind = Kind(map, {"ring", "complete", "grid", "random_regular"}, nullptr);
+    const std::string context = "for topology kind '" + kind + "'";
+    if (kind == "ring" || kind == "complete") {
+      topology.kind = kind == "ring" ? K::kRing : K::kComplete;
+      CheckKeys(map, {"kind"}, context);
+    } else if (kind == "grid") {
+      topology.kind = K::kGrid;
+      CheckKeys(map, {"kind", "rows", "cols", "wrap"}, context);
+      topology.rows = Int(Require(map, "rows"), 1);
+      topology.cols = Int(Require(map, "cols"), 1);
+      if (auto item = Find(map, "wrap")) topology.wrap = Bool(*item);
+    } else {
+      topology.kind = K::kRandomRegular;
+      CheckKeys(map, {"kind", "degree", "seed"}, context);
+      topology.degree = Int(Require(map, "degree"), 1, core::kMaxRandomRegularDegree);
+      if (auto item = Find(map, "seed")) topology.seed = Unsigned(*item);
+    }
+    // What is left spans keys: rows x cols against num_agents, an odd N for random_regular, a
+    // complete graph too large, or no matching found. The generator's message names the kind.
+    try {
+      return core::GenerateEdges(num_agents, topology);
+    } catch (const std::invalid_argument& e) {
+      Fail(map, e.what());
+    } catch (const std::runtime_error& e) {
+      Fail(map, e.what());
+    }
   }
 
   void ParseEdges(const Item& seq, core::SwarmSpec& spec) const {

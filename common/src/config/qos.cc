@@ -19,10 +19,6 @@ using internal::Describe;
 using internal::FormatDouble;
 using internal::Item;
 
-/// The largest domain id of the default RTPS port mapping (PB 7400 + DG 250 * id + offsets must
-/// stay below 65536).
-constexpr std::int64_t kMaxDomainId = 232;
-
 /// True for `a.b.c.d` with four decimal parts 0..255 and no leading zeros (which some resolvers
 /// read as octal).
 bool IsDottedQuad(const std::string& text) {

@@ -1,5 +1,6 @@
 #include "skein/dds/convert.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -15,21 +16,127 @@ msg::Vec3 ToMsg(const core::Vec3& v) {
 
 core::Vec3 FromMsg(const msg::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-msg::AgentState ToMsg(int agent, std::int64_t step, const core::AgentState& s) {
+msg::AgentState ToMsg(const StateReport& r) {
   msg::AgentState m;
-  m.id(static_cast<std::uint32_t>(agent + 1));
-  m.step(step);
-  m.pos(ToMsg(s.pos));
-  m.vel(ToMsg(s.vel));
-  m.internal_delay(-1);
+  m.id(static_cast<std::uint32_t>(r.agent_id));
+  m.step(r.step);
+  m.source_time_ns(r.source_time_ns);
+  m.pos(ToMsg(r.state.pos));
+  m.vel(ToMsg(r.state.vel));
+  m.input(ToMsg(r.input));
+  m.internal_delay(r.internal_delay);
+  m.flags(r.flags);
+  m.revision(r.revision);
   return m;
 }
 
-core::AgentState FromMsg(const msg::AgentState& m) {
-  core::AgentState s;
-  s.pos = FromMsg(m.pos());
-  s.vel = FromMsg(m.vel());
-  return s;
+StateReport FromMsg(const msg::AgentState& m) {
+  StateReport r;
+  r.agent_id = static_cast<int>(m.id());
+  r.step = m.step();
+  r.state.pos = FromMsg(m.pos());
+  r.state.vel = FromMsg(m.vel());
+  r.input = FromMsg(m.input());
+  r.internal_delay = m.internal_delay();
+  r.flags = m.flags();
+  r.revision = m.revision();
+  r.source_time_ns = m.source_time_ns();
+  return r;
+}
+
+msg::LinkSample MakeLinkSample(const core::Delivery& d, std::int64_t for_step, double delay_s,
+                               std::int64_t source_time_ns) {
+  msg::LinkSample m;
+  m.src(static_cast<std::uint32_t>(d.src + 1));
+  m.dst(static_cast<std::uint32_t>(d.dst + 1));
+  m.for_step(for_step);
+  m.delay_steps(d.delay_steps);
+  m.delay_s(delay_s);
+  StateReport st;
+  st.agent_id = d.src + 1;
+  st.step = std::max<std::int64_t>(0, d.sample_step);  // before step 0: the initial state
+  st.state = d.state;
+  st.source_time_ns = source_time_ns;
+  m.state(ToMsg(st));
+  return m;
+}
+
+RelayedSample FromMsg(const msg::LinkSample& m) {
+  RelayedSample r;
+  r.src = static_cast<int>(m.src());
+  r.dst = static_cast<int>(m.dst());
+  r.for_step = m.for_step();
+  r.delay_steps = m.delay_steps();
+  r.delay_s = m.delay_s();
+  r.state_id = static_cast<int>(m.state().id());
+  r.state_step = m.state().step();
+  r.state.pos = FromMsg(m.state().pos());
+  r.state.vel = FromMsg(m.state().vel());
+  r.source_time_ns = m.state().source_time_ns();
+  return r;
+}
+
+LinkStatusReport FromMsg(const msg::LinkStatus& m) {
+  LinkStatusReport r;
+  r.step = m.step();
+  r.links.reserve(m.links().size());
+  for (const msg::LinkState& l : m.links()) {
+    r.links.push_back(
+        {static_cast<int>(l.i()), static_cast<int>(l.j()), l.alive(), l.delay_ij(), l.delay_ji()});
+  }
+  return r;
+}
+
+msg::ClockTick ToMsg(const ClockTickReport& t) {
+  msg::ClockTick m;
+  m.step(t.step);
+  m.finished(t.finished);
+  m.live_agents(t.live_agents);
+  m.expected_samples(t.expected_samples);
+  return m;
+}
+
+ClockTickReport FromMsg(const msg::ClockTick& m) {
+  return {m.step(), m.finished(), m.live_agents(), m.expected_samples()};
+}
+
+msg::NetemConfig ToMsg(const NetemChangeReport& c) {
+  msg::NetemConfig m;
+  m.revision(c.revision);
+  m.p(c.change.p.value_or(-1.0));
+  m.t_m_s(c.change.t_m_s.value_or(-1.0));
+  m.tau_max_steps(c.change.tau_max_steps.value_or(-1));
+  if (c.change.links) {
+    for (const core::Edge& e : *c.change.links) {
+      m.links().push_back(static_cast<std::uint32_t>(e.i + 1));
+      m.links().push_back(static_cast<std::uint32_t>(e.j + 1));
+    }
+  }
+  m.apply_at_step(c.change.apply_at_step);
+  return m;
+}
+
+NetemChangeReport FromMsg(const msg::NetemConfig& m) {
+  NetemChangeReport r;
+  r.revision = m.revision();
+  if (m.p() >= 0) r.change.p = m.p();
+  if (m.t_m_s() >= 0) r.change.t_m_s = m.t_m_s();
+  if (m.tau_max_steps() >= 0) r.change.tau_max_steps = m.tau_max_steps();
+  if (!m.links().empty()) {
+    if (m.links().size() % 2 != 0) {
+      throw std::invalid_argument("netem config: the link list has an odd number of ids");
+    }
+    std::vector<core::Edge> edges;
+    for (std::size_t k = 0; k + 1 < m.links().size(); k += 2) {
+      if (m.links()[k] < 1 || m.links()[k + 1] < 1) {
+        throw std::invalid_argument("netem config: agent ids start at 1");
+      }
+      edges.push_back({static_cast<int>(m.links()[k]) - 1, static_cast<int>(m.links()[k + 1]) - 1});
+    }
+    r.change.links = std::move(edges);
+  }
+  r.change.apply_at_step = m.apply_at_step();
+  return r;
 }
 
 namespace {
@@ -89,7 +196,7 @@ msg::Mission MakeMission(const core::SwarmSpec& spec, std::uint32_t revision,
   return m;
 }
 
-void ApplyMission(const msg::Mission& m, core::SwarmSpec* spec) {
+MissionInfo ApplyMission(const msg::Mission& m, core::SwarmSpec* spec) {
   const auto n = static_cast<std::size_t>(spec->num_agents);
   if (m.num_agents() != n) {
     throw std::invalid_argument("mission is for " + std::to_string(m.num_agents()) +
@@ -118,23 +225,24 @@ void ApplyMission(const msg::Mission& m, core::SwarmSpec* spec) {
   }
   spec->delay_compensated = m.delay_compensated();
   spec->steps = m.num_steps();
+  return {m.revision(), m.num_steps(), m.start_time_ns()};
 }
 
-msg::LinkStatus MakeLinkStatus(const core::Topology& topology, const core::NetworkRealization& r) {
-  msg::LinkStatus s;
-  s.step(r.step);
+void MakeLinkStatus(const core::Topology& topology, const core::NetworkRealization& r,
+                    msg::LinkStatus* out) {
+  out->step(r.step);
+  auto& links = out->links();
+  links.resize(static_cast<std::size_t>(topology.num_edges()));  // keeps its capacity
   for (int e = 0; e < topology.num_edges(); ++e) {
     const core::Edge& ed = topology.edges()[e];
-    msg::LinkState l;
+    msg::LinkState& l = links[static_cast<std::size_t>(e)];
     l.i(static_cast<std::uint32_t>(ed.i + 1));
     l.j(static_cast<std::uint32_t>(ed.j + 1));
     const bool alive = r.link_alive[e] != 0;
     l.alive(alive);
     l.delay_ij(alive ? r.channel_delay[core::Topology::ChannelId(e, ed.i, ed.j)] : -1);
     l.delay_ji(alive ? r.channel_delay[core::Topology::ChannelId(e, ed.j, ed.i)] : -1);
-    s.links().push_back(l);
   }
-  return s;
 }
 
 }  // namespace skein::dds

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <charconv>
+#include <new>
 #include <string_view>
 
 #include <fastdds/dds/topic/IContentFilter.hpp>
@@ -54,7 +55,12 @@ class Factory final : public fdds::IContentFilterFactory {
     const std::optional<std::uint32_t> dst = ParseId(parameters[0]);
     if (!dst) return ReturnCode::RETCODE_BAD_PARAMETER;
     if (filter == nullptr) {
-      filter = new LinkDstFilter(*dst);
+      // Called on a middleware thread when a remote reader is discovered: report, never throw.
+      try {
+        filter = new LinkDstFilter(*dst);
+      } catch (const std::bad_alloc&) {
+        return ReturnCode::RETCODE_OUT_OF_RESOURCES;
+      }
     } else {
       static_cast<LinkDstFilter*>(filter)->set_dst(*dst);
     }

@@ -1,6 +1,8 @@
 #include "skein/dds/participant.h"
 
+#include <charconv>
 #include <cstdlib>
+#include <deque>
 #include <mutex>
 #include <stdexcept>
 
@@ -18,31 +20,54 @@ namespace rtps = eprosima::fastrtps::rtps;
 
 std::string AgentParticipantName(int agent_id) { return "skein_agent_" + std::to_string(agent_id); }
 
-// Records the name of every discovered participant by GUID prefix (middleware thread).
+std::optional<int> ParseAgentParticipantName(std::string_view name) {
+  constexpr std::string_view kPrefix = "skein_agent_";
+  if (!name.starts_with(kPrefix)) return std::nullopt;
+  const std::string_view digits = name.substr(kPrefix.size());
+  int id = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), id);
+  if (digits.empty() || digits.front() == '0' || ec != std::errc() ||
+      end != digits.data() + digits.size() || id < 1) {
+    return std::nullopt;
+  }
+  return id;
+}
+
+// Records the name of every discovered participant by GUID prefix (middleware thread). Names are
+// interned in a deque that never shrinks, so a reader can hand out views without copying.
 class Participant::Listener : public fdds::DomainParticipantListener {
  public:
+  explicit Listener(CallbackError* error) : error_(error) {}
+
   void on_participant_discovery(fdds::DomainParticipant*,
                                 rtps::ParticipantDiscoveryInfo&& info) override {
-    const auto& data = info.info;
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
-        info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT) {
-      names_[data.m_guid.guidPrefix] = data.m_participantName.to_string();
+    try {
+      if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
+          info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT) {
+        Add(info.info.m_guid.guidPrefix, info.info.m_participantName.to_string());
+      }
+    } catch (...) {
+      error_->Capture();
     }
   }
-  std::string Find(const rtps::GuidPrefix_t& prefix) const {
+  std::string_view Find(const rtps::GuidPrefix_t& prefix) const {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto it = names_.find(prefix);
-    return it == names_.end() ? std::string() : it->second;
+    return it == names_.end() ? std::string_view() : std::string_view(*it->second);
   }
   void Add(const rtps::GuidPrefix_t& prefix, const std::string& name) {
     std::lock_guard<std::mutex> lock(mutex_);
-    names_[prefix] = name;
+    const auto it = names_.find(prefix);
+    if (it != names_.end() && *it->second == name) return;
+    interned_.push_back(name);
+    names_[prefix] = &interned_.back();
   }
 
  private:
+  CallbackError* error_;
   mutable std::mutex mutex_;
-  std::map<rtps::GuidPrefix_t, std::string> names_;
+  std::deque<std::string> interned_;
+  std::map<rtps::GuidPrefix_t, const std::string*> names_;
 };
 
 namespace {
@@ -100,7 +125,7 @@ fdds::DomainParticipantQos MakeQos(const config::DdsSettings& s, const std::stri
 }  // namespace
 
 Participant::Participant(const config::DdsSettings& settings, const std::string& name)
-    : settings_(settings), name_(name), listener_(std::make_unique<Listener>()) {
+    : settings_(settings), name_(name), listener_(std::make_unique<Listener>(&callback_error_)) {
   RegisterTypesOnce();
   const fdds::DomainParticipantQos qos = MakeQos(settings, name);
   fdds::StatusMask mask = fdds::StatusMask::none();
@@ -145,7 +170,7 @@ fdds::Topic* Participant::GetTopic(const std::string& topic_name, fdds::TypeSupp
   return topic;
 }
 
-std::string Participant::WriterName(const fdds::SampleInfo& info) const {
+std::string_view Participant::WriterName(const fdds::SampleInfo& info) const {
   const rtps::GUID_t guid = rtps::iHandle2GUID(info.publication_handle);
   return listener_->Find(guid.guidPrefix);
 }

@@ -9,7 +9,9 @@ namespace fdds = eprosima::fastdds::dds;
 
 namespace {
 
-const config::TopicQos& Pick(const config::DdsSettings& s, TopicKind kind) {
+// The TopicQos of `kind` (const or not, as `s` is).
+template <class Settings>
+auto& Pick(Settings& s, TopicKind kind) {
   switch (kind) {
     case TopicKind::kState:
       return s.state;
@@ -114,6 +116,16 @@ fdds::DataWriterQos MakeWriterQos(const config::DdsSettings& s, TopicKind kind,
 fdds::DataReaderQos MakeReaderQos(const config::DdsSettings& s, TopicKind kind,
                                   const QosTiming& timing) {
   return Make(fdds::DATAREADER_QOS_DEFAULT, s, kind, timing);
+}
+
+fdds::DataReaderQos MakeRecorderQos(const config::DdsSettings& s, TopicKind kind,
+                                    const QosTiming& timing) {
+  config::DdsSettings deep = s;
+  config::TopicQos& q = Pick(deep, kind);
+  q.history_depth = std::max(q.history_depth, kRecorderHistoryDepth);
+  QosTiming untimed = timing;
+  untimed.timed = false;
+  return Make(fdds::DATAREADER_QOS_DEFAULT, deep, kind, untimed);
 }
 
 }  // namespace skein::dds

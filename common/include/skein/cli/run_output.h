@@ -8,7 +8,9 @@
 #include <optional>
 #include <string>
 
-#include "skein/cli/output.h"
+#include <nlohmann/json.hpp>
+
+#include "skein/core/sample_check.h"
 #include "skein/core/simulator.h"
 #include "skein/core/summary.h"
 
@@ -66,7 +68,12 @@ class LinksCsvWriter {
 };
 
 /// The summary as one JSON object (the same keys everywhere a summary is printed).
-void WriteSummaryJson(JsonWriter& w, const core::SimulationSummary& s);
+nlohmann::json SummaryToJson(const core::SimulationSummary& s);
+/// Sample verdict counts as {"accepted": n, "non_finite": n, ...} (every verdict, zeros too).
+nlohmann::json VerdictsToJson(const core::SampleCounters& c);
+/// Writes `value` to `path` (indented, one trailing newline). @throws std::runtime_error on
+/// failure.
+void WriteJsonFile(const std::string& path, const nlohmann::json& value);
 /// The summary as readable lines.
 std::string FormatSummary(const core::SimulationSummary& s);
 

@@ -18,12 +18,16 @@ struct TopicQos {
   int history_depth = 16;  ///< KEEP_LAST depth, >= 1
 };
 
+/// The largest DDS domain id of the default RTPS port mapping (PB 7400 + DG 250 * id + offsets
+/// must stay below 65536).
+inline constexpr int kMaxDomainId = 232;
+
 /// Everything DDS-related that a process needs, the same file for all processes on a host.
 struct DdsSettings {
   enum class Transport { kShm, kUdp, kBoth, kXml };
   enum class Discovery { kSimple, kServer };
 
-  int domain_id = 0;                      ///< 0..232
+  int domain_id = 0;                      ///< 0..kMaxDomainId
   Transport transport = Transport::kShm;  ///< kXml: take transports from the XML profile
   Discovery discovery = Discovery::kSimple;
   std::string server_address = "127.0.0.1";  ///< discovery server (kServer)

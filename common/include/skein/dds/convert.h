@@ -1,33 +1,47 @@
 #pragma once
 /// @file
-/// Conversions between core types and the generated wire types, at the DDS boundary only
-/// (generated types never appear in skein/core).
+/// Every conversion between the generated wire types (idl/skein.idl) and skein's own types
+/// (skein/dds/reports.h, core). The only place that reads or fills a generated type's fields.
 
 #include <cstdint>
 
 #include "skein.h"
-#include "skein/core/controller.h"
+#include "skein/core/link_relay.h"
 #include "skein/core/network_process.h"
 #include "skein/core/swarm_spec.h"
 #include "skein/core/topology.h"
+#include "skein/dds/reports.h"
 
 namespace skein::dds {
 
 msg::Vec3 ToMsg(const core::Vec3& v);
 core::Vec3 FromMsg(const msg::Vec3& v);
 
-/// Agent id on the wire is 1-based; `agent` is the 0-based core index.
-msg::AgentState ToMsg(int agent, std::int64_t step, const core::AgentState& s);
-core::AgentState FromMsg(const msg::AgentState& m);
+msg::AgentState ToMsg(const StateReport& r);
+StateReport FromMsg(const msg::AgentState& m);
+
+/// netem's relay of `d` for use at `for_step`, held `delay_s`; the state's source time is given.
+msg::LinkSample MakeLinkSample(const core::Delivery& d, std::int64_t for_step, double delay_s,
+                               std::int64_t source_time_ns);
+RelayedSample FromMsg(const msg::LinkSample& m);
+
+/// Link status of one step from the network draws, into `*out` (reusing its storage).
+void MakeLinkStatus(const core::Topology& topology, const core::NetworkRealization& r,
+                    msg::LinkStatus* out);
+LinkStatusReport FromMsg(const msg::LinkStatus& m);
+
+msg::ClockTick ToMsg(const ClockTickReport& t);
+ClockTickReport FromMsg(const msg::ClockTick& m);
+
+msg::NetemConfig ToMsg(const NetemChangeReport& c);
+/// @throws std::invalid_argument if the flattened link list has an odd length or an id < 1.
+NetemChangeReport FromMsg(const msg::NetemConfig& m);
 
 /// The mission part of a spec: formation, trajectories, compensation, steps.
 msg::Mission MakeMission(const core::SwarmSpec& spec, std::uint32_t revision,
                          std::int64_t start_time_ns);
 /// Replaces spec's formation, deployment, compensation and step count with the mission's.
 /// @throws std::invalid_argument if the mission does not fit the spec (agent count, sizes).
-void ApplyMission(const msg::Mission& mission, core::SwarmSpec* spec);
-
-/// Link status of one step from the network draws.
-msg::LinkStatus MakeLinkStatus(const core::Topology& topology, const core::NetworkRealization& r);
+MissionInfo ApplyMission(const msg::Mission& mission, core::SwarmSpec* spec);
 
 }  // namespace skein::dds

@@ -1,16 +1,16 @@
 #pragma once
 /// @file
-/// Typed DDS writer and reader wrappers (RAII). The reader's listener runs on a middleware thread
-/// and only queues samples, with the writer's process name, behind a mutex; the owner's loop takes
-/// them. Deadline misses are counted.
+/// Typed DDS writer and reader (RAII). The reader takes samples on the owning thread, straight from
+/// Fast DDS's history (KEEP_LAST depth per key: a bounded queue that keeps the newest samples of
+/// each instance); middleware callbacks only count statuses. Writes the middleware refuses are
+/// counted and logged (throttled).
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
-#include <deque>
-#include <mutex>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -19,6 +19,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 
+#include "skein/cli/log.h"
 #include "skein/dds/participant.h"
 
 namespace skein::dds {
@@ -28,7 +29,7 @@ template <class PubSub, class T>
 class Writer {
  public:
   Writer(Participant& p, const std::string& topic, const eprosima::fastdds::dds::DataWriterQos& qos)
-      : participant_(p) {
+      : participant_(p), topic_(topic) {
     auto* t = p.GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new PubSub()));
     writer_ = p.publisher()->create_datawriter(
         t, qos, &listener_, eprosima::fastdds::dds::StatusMask::publication_matched());
@@ -38,10 +39,20 @@ class Writer {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  /// @returns false if the middleware refused the sample (e.g. a full reliable history).
-  bool Write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
+  /// @returns false if the middleware refused the sample (e.g. resource limits, a full reliable
+  /// history); a refusal is counted and logged, never silent.
+  bool Write(const T& sample) {
+    participant_.RethrowCallbackError();
+    if (writer_->write(const_cast<T*>(&sample))) return true;
+    ++refused_;
+    cli::LogThrottled(refusal_log_, cli::LogLevel::warn,
+                      "DDS refused a sample on {} ({} refused so far)", topic_, refused_);
+    return false;
+  }
   /// Readers currently matched.
   int matched() const { return listener_.matched.load(); }
+  /// Samples the middleware refused so far.
+  std::uint64_t refused() const { return refused_; }
 
  private:
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
@@ -53,15 +64,19 @@ class Writer {
     std::atomic<int> matched{0};
   };
   Participant& participant_;
+  std::string topic_;
   Listener listener_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  std::uint64_t refused_ = 0;
+  cli::LogThrottle refusal_log_;
 };
 
-/// One received sample and the participant name of the process whose writer sent it.
+/// One received sample and the participant name of the process whose writer sent it (a view into
+/// the participant's interned names: valid while the participant lives).
 template <class T>
 struct Received {
   T data;
-  std::string writer;
+  std::string_view writer;
   std::int64_t source_timestamp_ns = 0;  ///< DDS source timestamp
   std::int64_t reception_timestamp_ns = 0;
 };
@@ -74,13 +89,14 @@ struct ContentFilter {
   std::string filter_class;
 };
 
-/// Reads samples of type T into a queue, optionally through a ContentFilteredTopic.
+/// Reads samples of type T, optionally through a ContentFilteredTopic. Not thread-safe: one owning
+/// thread takes and waits.
 template <class PubSub, class T>
 class Reader {
  public:
   Reader(Participant& p, const std::string& topic, const eprosima::fastdds::dds::DataReaderQos& qos,
          const ContentFilter& filter = {})
-      : participant_(p), listener_(this) {
+      : participant_(p) {
     namespace fdds = eprosima::fastdds::dds;
     fdds::Topic* t = p.GetTopic(topic, fdds::TypeSupport(new PubSub()));
     fdds::TopicDescription* desc = t;
@@ -97,9 +113,8 @@ class Reader {
       }
       desc = filtered_;
     }
-    fdds::StatusMask mask = fdds::StatusMask::data_available();
-    mask << fdds::StatusMask::requested_deadline_missed()
-         << fdds::StatusMask::subscription_matched();
+    fdds::StatusMask mask = fdds::StatusMask::requested_deadline_missed();
+    mask << fdds::StatusMask::subscription_matched();
     reader_ = p.subscriber()->create_datareader(desc, qos, &listener_, mask);
     if (reader_ == nullptr) throw std::runtime_error("cannot create DDS reader on " + topic);
   }
@@ -110,73 +125,62 @@ class Reader {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  /// Takes everything queued so far.
+  /// Takes every sample available and calls fn(const Received<T>&) on each, in the order the
+  /// middleware returns them. The sample is deserialised into a buffer of the reader, so no
+  /// allocation happens for types without sequences. @returns the number of samples taken.
+  template <class F>
+  std::size_t TakeEach(F&& fn) {
+    namespace fdds = eprosima::fastdds::dds;
+    participant_.RethrowCallbackError();
+    std::size_t n = 0;
+    fdds::SampleInfo info;
+    while (reader_->take_next_sample(&scratch_.data, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      scratch_.writer = participant_.WriterName(info);
+      scratch_.source_timestamp_ns = info.source_timestamp.to_ns();
+      scratch_.reception_timestamp_ns = info.reception_timestamp.to_ns();
+      fn(static_cast<const Received<T>&>(scratch_));
+      ++n;
+    }
+    return n;
+  }
+  /// Takes every sample available, as copies.
   std::vector<Received<T>> Take() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<Received<T>> out(std::make_move_iterator(queue_.begin()),
-                                 std::make_move_iterator(queue_.end()));
-    queue_.clear();
+    std::vector<Received<T>> out;
+    TakeEach([&](const Received<T>& r) { out.push_back(r); });
     return out;
   }
-  /// Waits until a sample is queued or `timeout` passes. @returns true if data is queued.
+  /// Waits until an unread sample is available or `timeout` passes. @returns true if one is.
   bool Wait(std::chrono::nanoseconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return cv_.wait_for(lock, timeout, [this] { return !queue_.empty(); });
+    participant_.RethrowCallbackError();
+    const double s = std::chrono::duration<double>(timeout).count();
+    return reader_->wait_for_unread_message(eprosima::fastrtps::Duration_t(s));
   }
-  std::uint64_t deadline_misses() const { return deadline_misses_.load(); }
-  int matched() const { return matched_.load(); }
+  std::uint64_t deadline_misses() const { return listener_.deadline_misses.load(); }
+  int matched() const { return listener_.matched.load(); }
 
  private:
   struct Listener : eprosima::fastdds::dds::DataReaderListener {
-    explicit Listener(Reader* r) : owner(r) {}
-    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
-      owner->Drain(reader);
-    }
     void on_requested_deadline_missed(
         eprosima::fastdds::dds::DataReader*,
         const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
-      owner->deadline_misses_.fetch_add(1);
+      deadline_misses.fetch_add(1);
     }
     void on_subscription_matched(
         eprosima::fastdds::dds::DataReader*,
         const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
-      owner->matched_.store(s.current_count);
+      matched.store(s.current_count);
     }
-    Reader* owner;
+    std::atomic<std::uint64_t> deadline_misses{0};
+    std::atomic<int> matched{0};
   };
-
-  void Drain(eprosima::fastdds::dds::DataReader* reader) {
-    namespace fdds = eprosima::fastdds::dds;
-    // Never let an exception escape into the middleware thread.
-    try {
-      T sample;
-      fdds::SampleInfo info;
-      while (reader->take_next_sample(&sample, &info) ==
-             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        Received<T> r{sample, participant_.WriterName(info), info.source_timestamp.to_ns(),
-                      info.reception_timestamp.to_ns()};
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          queue_.push_back(std::move(r));
-        }
-        cv_.notify_all();
-      }
-    } catch (...) {
-      dropped_by_error_.fetch_add(1);
-    }
-  }
 
   Participant& participant_;
   Listener listener_;
   eprosima::fastdds::dds::ContentFilteredTopic* filtered_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<Received<T>> queue_;
-  std::atomic<std::uint64_t> deadline_misses_{0};
-  std::atomic<std::uint64_t> dropped_by_error_{0};
-  std::atomic<int> matched_{0};
+  Received<T> scratch_;
 };
 
 }  // namespace skein::dds

@@ -5,8 +5,9 @@
 
 #include <map>
 #include <memory>
-#include <mutex>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -17,11 +18,15 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "skein/config/qos.h"
+#include "skein/dds/callback_error.h"
 
 namespace skein::dds {
 
 /// Participant names identify processes: "skein_agent_<id>", "skein_netem", "skein_ground".
 std::string AgentParticipantName(int agent_id);
+/// The id of "skein_agent_<id>" (decimal, no sign or leading zero, >= 1); nullopt for any other
+/// name.
+std::optional<int> ParseAgentParticipantName(std::string_view name);
 constexpr const char* kNetemParticipantName = "skein_netem";
 constexpr const char* kGroundParticipantName = "skein_ground";
 
@@ -46,14 +51,21 @@ class Participant {
                                           eprosima::fastdds::dds::TypeSupport type);
 
   /// The participant name of the process whose writer sent a sample, from discovery; empty if that
-  /// participant has not been discovered (which a reader treats as an unknown writer).
-  std::string WriterName(const eprosima::fastdds::dds::SampleInfo& info) const;
+  /// participant has not been discovered (which a reader treats as an unknown writer). The view
+  /// stays valid while this participant lives (names are interned, never freed).
+  std::string_view WriterName(const eprosima::fastdds::dds::SampleInfo& info) const;
+
+  /// Rethrows, on the calling thread, an exception that a middleware callback of this participant
+  /// or of one of its endpoints captured.
+  void RethrowCallbackError() { callback_error_.RethrowIfAny(); }
+  CallbackError& callback_error() { return callback_error_; }
 
  private:
   class Listener;
 
   config::DdsSettings settings_;
   std::string name_;
+  CallbackError callback_error_;
   std::unique_ptr<Listener> listener_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;

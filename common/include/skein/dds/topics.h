@@ -60,4 +60,14 @@ eprosima::fastdds::dds::DataWriterQos MakeWriterQos(const config::DdsSettings& s
 eprosima::fastdds::dds::DataReaderQos MakeReaderQos(const config::DdsSettings& s, TopicKind kind,
                                                     const QosTiming& timing);
 
+/// KEEP_LAST depth of a recorder's readers at least: the ground station takes its samples on its
+/// own thread, and a KEEP_LAST history overwrites what it has not taken yet. 1024 steps is about
+/// one second of a lockstep swarm and 20 s at 50 Hz.
+inline constexpr int kRecorderHistoryDepth = 1024;
+/// A reader that records rather than controls: untimed (no DEADLINE, and no LIFESPAN, which would
+/// drop a late state before it is recorded; it still matches timed writers) and with a history of
+/// at least kRecorderHistoryDepth per instance.
+eprosima::fastdds::dds::DataReaderQos MakeRecorderQos(const config::DdsSettings& s, TopicKind kind,
+                                                      const QosTiming& timing);
+
 }  // namespace skein::dds

@@ -1,0 +1,54 @@
+#include "agent/agent_options.h"
+
+#include <charconv>
+
+namespace skein::agent {
+
+void AddAgentOptions(CLI::App& app, AgentOptions* o) {
+  cli::AddConfigOption(app, &o->config_path)->required();
+  cli::AddDdsOptions(app, &o->dds);
+  app.add_option("--id", o->id, "agent id, 1..N")->required();
+  cli::AddModeOption(app, &o->mode);
+  app.add_flag("--no-netem", o->no_netem,
+               "realtime: read peers' states directly (the real network is the delay)");
+  app.add_option("--mission-timeout", o->mission_timeout_s, "seconds to wait for the mission")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--tick-phase", o->tick_phase,
+                 "realtime: tick this fraction of sigma after the nominal instant, in [0, 0.5); "
+                 "'spread' gives agent i (i - 1) / N * 0.5")
+      ->capture_default_str();
+  cli::AddRtPriorityOption(app, &o->rt_priority, "control loop");
+  app.add_flag("--force", o->force, "run even if the gains are not stable without delay");
+  cli::AddStatsJsonOption(app, &o->stats_json);
+}
+
+double ResolveTickPhase(const std::string& text, int id, int n) {
+  double phase = -1.0;
+  if (text == "spread") {
+    phase = 0.5 * (id - 1) / static_cast<double>(n);
+  } else {
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), phase);
+    if (ec != std::errc() || end != text.data() + text.size()) phase = -1.0;
+  }
+  if (!(phase >= 0.0 && phase < 0.5)) {
+    throw cli::UsageError("--tick-phase must be a number in [0, 0.5) or 'spread', not '" + text +
+                          "'");
+  }
+  return phase;
+}
+
+void CheckAgentOptions(const AgentOptions& o, const core::SwarmSpec& spec) {
+  if (o.id < 1 || o.id > spec.num_agents) {
+    throw cli::UsageError("--id must be in 1.." + std::to_string(spec.num_agents));
+  }
+  const bool realtime = o.mode == cli::RunMode::kRealtime;
+  if (o.no_netem && !realtime) throw cli::UsageError("--no-netem needs --mode realtime");
+  if (realtime && spec.delays.t_m_s < spec.sigma_s) {
+    throw cli::UsageError(
+        "realtime needs t_m >= sigma (a neighbour's newest sample is one period old)");
+  }
+  ResolveTickPhase(o.tick_phase, o.id, spec.num_agents);
+}
+
+}  // namespace skein::agent

@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// The agent's command line (skein-agent): its options, with their defaults stated once here, and
+/// the checks that need the scenario.
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "skein/cli/app.h"
+#include "skein/core/swarm_spec.h"
+
+namespace skein::agent {
+
+struct AgentOptions {
+  std::string config_path;
+  cli::DdsOptions dds;
+  int id = 0;  ///< 1-based
+  cli::RunMode mode = cli::RunMode::kLockstep;
+  bool no_netem = false;            ///< realtime: read peers' states directly
+  double mission_timeout_s = 60.0;  ///< how long to wait for the mission
+  std::string tick_phase = "0";     ///< realtime: a fraction of sigma in [0, 0.5), or "spread"
+  int rt_priority = 0;              ///< realtime: SCHED_FIFO priority of the control loop
+  bool force = false;               ///< run even with gains that are not delay-free stable
+  std::string stats_json;
+};
+
+void AddAgentOptions(CLI::App& app, AgentOptions* options);
+
+/// The tick phase of agent `id` of `n` as a fraction of sigma: the number given, or for "spread"
+/// (id - 1) / n * 0.5, so that agents sharing a few cores do not all wake at once.
+/// @throws cli::UsageError unless the result is in [0, 0.5).
+double ResolveTickPhase(const std::string& text, int id, int n);
+
+/// Checks what the options say against the scenario (id in 1..N, --no-netem only in realtime,
+/// realtime needs t_m >= sigma, the tick phase). @throws cli::UsageError.
+void CheckAgentOptions(const AgentOptions& options, const core::SwarmSpec& spec);
+
+}  // namespace skein::agent

@@ -1,0 +1,54 @@
+#include "skein/dds/mission_wait.h"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "skein/cli/clock.h"
+#include "skein/cli/log.h"
+#include "skein/cli/stop.h"
+#include "skein/dds/convert.h"
+#include "skein/dds/participant.h"
+
+namespace skein::dds {
+
+MissionVerdict AcceptMission(std::string_view writer, const msg::Mission& mission,
+                             core::SwarmSpec* spec) {
+  if (writer != kGroundParticipantName) {
+    return {std::nullopt, "written by '" + std::string(writer) + "', not the ground station"};
+  }
+  core::SwarmSpec candidate = *spec;
+  try {
+    const MissionInfo info = ApplyMission(mission, &candidate);
+    *spec = std::move(candidate);
+    return {info, ""};
+  } catch (const std::invalid_argument& e) {
+    return {std::nullopt, e.what()};
+  }
+}
+
+std::optional<MissionInfo> WaitForMission(MissionReader& reader, core::SwarmSpec* spec,
+                                          double timeout_s) {
+  const std::int64_t deadline = cli::NowMonotonicNs() + cli::SecondsToNs(timeout_s);
+  cli::LogThrottle refusals;
+  spdlog::info("waiting for the mission");
+  std::optional<MissionInfo> accepted;
+  while (!accepted && !cli::StopRequested() && cli::NowMonotonicNs() < deadline) {
+    reader.Wait(std::chrono::milliseconds(100));
+    reader.TakeEach([&](const Received<msg::Mission>& m) {
+      if (accepted) return;
+      MissionVerdict v = AcceptMission(m.writer, m.data, spec);
+      if (!v.info) {
+        cli::LogThrottled(refusals, cli::LogLevel::warn, "ignoring a mission: {}", v.refusal);
+        return;
+      }
+      accepted = v.info;
+      spdlog::info("mission revision {}: {} steps", accepted->revision, accepted->num_steps);
+    });
+  }
+  if (!accepted && !cli::StopRequested()) {
+    spdlog::error("no mission within {} s; giving up", timeout_s);
+  }
+  return accepted;
+}
+
+}  // namespace skein::dds

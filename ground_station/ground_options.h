@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// The ground station's command line (skein-ground, and `skein-ground export`), with the defaults
+/// stated once.
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "skein/cli/app.h"
+#include "skein/core/swarm_spec.h"
+
+namespace skein::ground {
+
+struct GroundOptions {
+  std::string config_path;
+  cli::DdsOptions dds;
+  std::string db_path;  ///< empty: skein_<scenario>_<UTC time>.db in the working directory
+  cli::RunMode mode = cli::RunMode::kLockstep;
+  std::optional<std::int64_t> steps;  ///< overrides the scenario's step count
+  double start_delay_s = 5.0;         ///< realtime: the mission starts this long after publishing
+  std::optional<int> expect_readers;  ///< mission readers to wait for (default: N)
+  double match_timeout_s = 60.0;      ///< publish anyway after waiting this long for the swarm
+  double step_timeout_s = 2.0;        ///< an agent silent this long after reporting is lost
+  std::optional<double> timeout_s;    ///< give up; default: realtime flight + 30 s, lockstep none
+  bool json = false;                  ///< print the summary as JSON on stdout
+  std::string stats_json;
+};
+
+/// Realtime default timeout: start delay + mission duration + this margin [s].
+inline constexpr double kRealtimeTimeoutMarginS = 30.0;
+
+/// The run's settings once the scenario is known (the defaults that depend on it filled in).
+struct RunSettings {
+  bool realtime = false;
+  double start_delay_s = 0.0;
+  double step_timeout_s = 0.0;
+  double timeout_s = 0.0;  ///< 0: none
+  int expect_readers = 0;
+  double match_timeout_s = 0.0;
+};
+RunSettings ResolveRunSettings(const GroundOptions& options, const core::SwarmSpec& spec);
+
+struct ExportOptions {
+  std::string db_path;
+  std::string out_dir;
+};
+
+void AddGroundOptions(CLI::App& app, GroundOptions* options);
+CLI::App* AddExportCommand(CLI::App& app, ExportOptions* options);
+
+}  // namespace skein::ground

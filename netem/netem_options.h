@@ -1,0 +1,34 @@
+#pragma once
+/// @file
+/// netem's command line (skein-netem, and its `set` subcommand), with the defaults stated once.
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "skein/cli/app.h"
+
+namespace skein::netem {
+
+struct NetemOptions {
+  std::string config_path;
+  cli::DdsOptions dds;
+  cli::RunMode mode = cli::RunMode::kLockstep;
+  bool continuous_delay = false;    ///< realtime: delay uniform in [0, t_m] seconds, not steps
+  double startup_timeout_s = 60.0;  ///< wait for the mission and every agent's first state
+  double agent_timeout_s = 3.0;     ///< lockstep: a live agent silent this long is presumed dead
+  int rt_priority = 0;              ///< realtime: SCHED_FIFO priority of the relay loop
+  std::string stats_json;
+};
+
+/// `skein-netem set CHANGE`: publish a runtime change to the running netem.
+struct SetOptions {
+  std::string change_path;
+  double match_timeout_s = 10.0;  ///< how long to look for a running netem
+};
+
+void AddNetemOptions(CLI::App& app, NetemOptions* options);
+/// Adds the `set` subcommand; --qos and --domain given after it reach the parent's options.
+CLI::App* AddSetCommand(CLI::App& app, SetOptions* options);
+
+}  // namespace skein::netem

@@ -1,0 +1,52 @@
+"""Fixtures for the real-process DDS tests: the build dir (SKEIN_BUILD_DIR, else build/), one DDS
+domain per test, and `swarm`, which runs a whole swarm with the skein_launch package into the test's
+tmp dir and fails the test, with every process's end, unless the run went well."""
+import os
+
+import pytest
+
+from swarm_checks import QOS, repo_path
+from skein_launch import SwarmOptions, commands, run_swarm
+
+# One DDS domain per test, so that what one test leaves behind cannot disturb the next.
+DOMAINS = {
+    "test_lockstep_bitexact::test_equals_skein_sim[paper_4]": 71,
+    "test_realtime::test_reaches_the_formation": 72,
+    "test_bad_samples::test_bad_samples_are_rejected_and_never_used": 73,
+    "test_stale_and_dead::test_samples_older_than_t_m_are_dropped_and_counted": 74,
+    "test_stale_and_dead::test_the_survivors_of_a_killed_agent_converge": 75,
+    "test_lockstep_bitexact::test_equals_skein_sim[ring_16]": 77,
+}
+
+
+@pytest.fixture(scope="session")
+def build_dir():
+    build = os.path.abspath(os.environ.get("SKEIN_BUILD_DIR", repo_path("build")))
+    for role in ("agent", "netem", "ground", "sim", "inject"):
+        try:
+            commands.binary(build, role)
+        except commands.LaunchError as e:
+            pytest.fail(f"{e} (set SKEIN_BUILD_DIR)")
+    return build
+
+
+@pytest.fixture
+def domain(request):
+    key = f"{request.node.module.__name__}::{request.node.name}"
+    if key not in DOMAINS:
+        pytest.fail(f"give {key} a DDS domain of its own in tests/dds/conftest.py DOMAINS")
+    return DOMAINS[key]
+
+
+@pytest.fixture
+def swarm(build_dir, domain, tmp_path):
+    """run(config, name="swarm", actions=(), **SwarmOptions fields) -> SwarmResult, asserted ok."""
+    def run(config, name="swarm", actions=(), **options):
+        result = run_swarm(SwarmOptions(config=config, build=build_dir, qos=QOS, domain=domain,
+                                        out=str(tmp_path / name), **options), actions=actions)
+        if result.interrupted_by is not None:  # Ctrl-C or SIGTERM: end the session, not just this test
+            pytest.exit(f"interrupted by signal {result.interrupted_by}", returncode=result.exit_code)
+        failed = [e.report() for e in result.failures] + ([result.ground.report()] if result.ground else [])
+        assert result.ok, "\n".join(result.report_lines() + failed)
+        return result
+    return run

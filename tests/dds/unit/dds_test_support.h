@@ -1,0 +1,31 @@
+#pragma once
+// Helpers for the in-process DDS tests: settings on a test's own domain, and waiting for a
+// condition with a deadline.
+
+#include <chrono>
+#include <thread>
+
+#include "skein/config/qos.h"
+
+namespace skein::dds::testing {
+
+/// UDP on `domain` (every test has its own: ctest runs tests in parallel).
+inline config::DdsSettings TestSettings(int domain) {
+  config::DdsSettings s;
+  s.domain_id = domain;
+  s.transport = config::DdsSettings::Transport::kUdp;
+  return s;
+}
+
+/// Polls `ready` every 10 ms for at most `timeout`. @returns ready().
+template <class F>
+bool WaitUntil(F ready, std::chrono::milliseconds timeout = std::chrono::seconds(10)) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (!ready()) {
+    if (std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+}  // namespace skein::dds::testing
