@@ -107,29 +107,25 @@ target_link_libraries(skein_dds PUBLIC skein_core skein_config skein_cli skein_m
 add_library(skein::dds ALIAS skein_dds)
 
 # --- The processes: node logic in libraries (unit-tested), mains that parse and run -------------
-# Node headers are included from the source root ("agent/agent_core.h").
-add_library(skein_agent_lib agent/agent_options.cc agent/sample_acceptance.cc
-  agent/neighbour_table.cc agent/agent_core.cc agent/agent_node.cc)
-target_include_directories(skein_agent_lib PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(skein_agent_lib PUBLIC skein_dds PRIVATE skein_warnings)
-add_executable(skein-agent agent/main.cc)
-target_link_libraries(skein-agent PRIVATE skein_agent_lib skein_warnings)
-
-add_library(skein_netem_lib netem/netem_options.cc netem/reconfiguration.cc
-  netem/link_sequencer.cc netem/relay_schedule.cc netem/netem_node.cc)
-target_include_directories(skein_netem_lib PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(skein_netem_lib PUBLIC skein_dds PRIVATE skein_warnings)
-add_executable(skein-netem netem/main.cc)
-target_link_libraries(skein-netem PRIVATE skein_netem_lib skein_warnings)
-
+# skein_process(<exe> <library> <main> <library sources...>): the library holds the node, included
+# from the source root ("agent/agent_core.h"); the executable is its main.
+function(skein_process exe lib main)
+  add_library(${lib} ${ARGN})
+  target_include_directories(${lib} PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(${lib} PUBLIC skein_dds PRIVATE skein_warnings)
+  add_executable(${exe} ${main})
+  target_link_libraries(${exe} PRIVATE ${lib} skein_warnings)
+endfunction()
+skein_process(skein-agent skein_agent_lib agent/main.cc agent/agent_options.cc
+  agent/sample_acceptance.cc agent/neighbour_table.cc agent/agent_core.cc agent/agent_node.cc)
+skein_process(skein-netem skein_netem_lib netem/main.cc netem/netem_options.cc
+  netem/reconfiguration.cc netem/link_sequencer.cc netem/relay_schedule.cc netem/netem_node.cc)
 find_package(SQLite3 REQUIRED)
-add_library(skein_ground_lib ground_station/recorder.cc ground_station/export.cc
-  ground_station/live_view.cc ground_station/ground_options.cc ground_station/sample_validation.cc
-  ground_station/swarm_wait.cc ground_station/recording_session.cc ground_station/ground_node.cc)
-target_include_directories(skein_ground_lib PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(skein_ground_lib PUBLIC skein_dds SQLite::SQLite3 PRIVATE skein_warnings)
-add_executable(skein-ground ground_station/main.cc)
-target_link_libraries(skein-ground PRIVATE skein_ground_lib skein_warnings)
+skein_process(skein-ground skein_ground_lib ground_station/main.cc ground_station/recorder.cc
+  ground_station/export.cc ground_station/live_view.cc ground_station/ground_options.cc
+  ground_station/sample_validation.cc ground_station/swarm_wait.cc
+  ground_station/recording_session.cc ground_station/ground_node.cc)
+target_link_libraries(skein_ground_lib PUBLIC SQLite::SQLite3)
 
 # --- Tools ------------------------------------------------------------------------------------
 # skein-sim and skein-analyze: options and logic in a library (unit-tested), mains that parse and
@@ -167,57 +163,36 @@ set(SKEIN_TEST_SOURCES
   tests/config/load_test.cc
   tests/config/qos_test.cc
 )
-add_executable(skein_tests ${SKEIN_TEST_SOURCES})
-target_link_libraries(skein_tests PRIVATE skein_core skein_config GTest::gtest_main skein_warnings)
-target_compile_definitions(skein_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config"
-  SKEIN_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
-gtest_discover_tests(skein_tests DISCOVERY_TIMEOUT 60)
-
-add_executable(skein_cli_tests tests/cli/app_test.cc tests/cli/log_throttle_test.cc
-  tests/cli/latency_histogram_test.cc)
-target_link_libraries(skein_cli_tests PRIVATE skein_cli GTest::gtest_main skein_warnings)
-target_compile_definitions(skein_cli_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
-gtest_discover_tests(skein_cli_tests DISCOVERY_TIMEOUT 60)
-
+# skein_gtest(<name> LIBS <libraries...> SOURCES <files...>): a GoogleTest binary, each test a ctest.
+function(skein_gtest name)
+  cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main skein_warnings)
+  target_compile_definitions(${name} PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config"
+    SKEIN_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+skein_gtest(skein_tests LIBS skein_core skein_config SOURCES ${SKEIN_TEST_SOURCES})
+skein_gtest(skein_cli_tests LIBS skein_cli SOURCES tests/cli/app_test.cc
+  tests/cli/log_throttle_test.cc tests/cli/latency_histogram_test.cc)
 # The DDS wiring inside one process (real participants, filters, limits, endpoints, mission).
-add_executable(skein_dds_tests tests/dds/unit/dds_wiring_test.cc tests/dds/unit/convert_test.cc
-  tests/dds/unit/endpoint_test.cc tests/dds/unit/mission_wait_test.cc)
-target_link_libraries(skein_dds_tests PRIVATE skein_dds GTest::gtest_main skein_warnings)
-target_compile_definitions(skein_dds_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
-gtest_discover_tests(skein_dds_tests DISCOVERY_TIMEOUT 60)
-
-add_executable(skein_agent_tests tests/agent/sample_acceptance_test.cc
-  tests/agent/neighbour_table_test.cc tests/agent/agent_core_test.cc tests/agent/agent_options_test.cc)
-target_link_libraries(skein_agent_tests PRIVATE skein_agent_lib GTest::gtest_main skein_warnings)
-target_compile_definitions(skein_agent_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
-gtest_discover_tests(skein_agent_tests DISCOVERY_TIMEOUT 60)
-
-add_executable(skein_netem_tests tests/netem/reconfiguration_test.cc
+skein_gtest(skein_dds_tests LIBS skein_dds SOURCES tests/dds/unit/dds_wiring_test.cc
+  tests/dds/unit/convert_test.cc tests/dds/unit/endpoint_test.cc tests/dds/unit/mission_wait_test.cc)
+skein_gtest(skein_agent_tests LIBS skein_agent_lib SOURCES tests/agent/sample_acceptance_test.cc
+  tests/agent/neighbour_table_test.cc tests/agent/agent_core_test.cc
+  tests/agent/agent_options_test.cc)
+skein_gtest(skein_netem_tests LIBS skein_netem_lib SOURCES tests/netem/reconfiguration_test.cc
   tests/netem/link_sequencer_test.cc tests/netem/relay_schedule_test.cc)
-target_link_libraries(skein_netem_tests PRIVATE skein_netem_lib GTest::gtest_main skein_warnings)
-target_compile_definitions(skein_netem_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
-gtest_discover_tests(skein_netem_tests DISCOVERY_TIMEOUT 60)
-
-add_executable(skein_ground_tests tests/ground/recorder_test.cc tests/ground/live_view_test.cc
-  tests/ground/sample_validation_test.cc tests/ground/swarm_wait_test.cc
-  tests/ground/recording_session_test.cc)
-target_link_libraries(skein_ground_tests PRIVATE skein_ground_lib GTest::gtest_main skein_warnings)
-target_compile_definitions(skein_ground_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
-gtest_discover_tests(skein_ground_tests DISCOVERY_TIMEOUT 60)
-
+skein_gtest(skein_ground_tests LIBS skein_ground_lib SOURCES tests/ground/recorder_test.cc
+  tests/ground/live_view_test.cc tests/ground/sample_validation_test.cc
+  tests/ground/swarm_wait_test.cc tests/ground/recording_session_test.cc)
 # skein-sim's and skein-analyze's options, runs and JSON report (the keys the scripts read).
-add_executable(skein_tools_tests tests/tools/analyze_report_test.cc tests/tools/sim_command_test.cc)
-target_link_libraries(skein_tools_tests PRIVATE skein_tools GTest::gtest_main skein_warnings)
-target_compile_definitions(skein_tools_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
-gtest_discover_tests(skein_tools_tests DISCOVERY_TIMEOUT 60)
-
+skein_gtest(skein_tools_tests LIBS skein_tools SOURCES tests/tools/analyze_report_test.cc
+  tests/tools/sim_command_test.cc)
 # The realtime loops' per-tick work allocates nothing (a global operator new that counts; its own
 # binary, so the counting replaces no other test's allocator).
-add_executable(skein_alloc_tests tests/alloc/realtime_alloc_test.cc)
-target_link_libraries(skein_alloc_tests PRIVATE skein_agent_lib skein_netem_lib GTest::gtest_main
-  skein_warnings)
-target_compile_definitions(skein_alloc_tests PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
-gtest_discover_tests(skein_alloc_tests DISCOVERY_TIMEOUT 60)
+skein_gtest(skein_alloc_tests LIBS skein_agent_lib skein_netem_lib SOURCES
+  tests/alloc/realtime_alloc_test.cc)
 
 # CLI smoke tests: the shipped scenarios run through the real binaries.
 add_test(NAME cli.sim_paper_json COMMAND skein-sim --config ${CMAKE_SOURCE_DIR}/config/paper_switching_tau2.yaml --json)

@@ -294,4 +294,10 @@ int RunAgent(const AgentOptions& options) {
   return node.Run();
 }
 
+int AgentMain(int argc, const char* const* argv) noexcept {
+  return cli::RunMain<AgentOptions>(argc, argv, "skein-agent",
+                                    "One UAV of the swarm (paper Eq. 12/21 over Fast DDS).",
+                                    AddAgentOptions, RunAgent);
+}
+
 }  // namespace skein::agent

@@ -33,4 +33,7 @@ class AgentNode {
 /// (options, delay-free stability unless --force) and runs an AgentNode. @returns the exit code.
 int RunAgent(const AgentOptions& options);
 
+/// skein-agent's main. @returns the exit code.
+int AgentMain(int argc, const char* const* argv) noexcept;
+
 }  // namespace skein::agent

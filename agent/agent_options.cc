@@ -13,7 +13,7 @@ void AddAgentOptions(CLI::App& app, AgentOptions* o) {
                "realtime: read peers' states directly (the real network is the delay)");
   app.add_option("--mission-timeout", o->mission_timeout_s, "seconds to wait for the mission")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(cli::Positive());
   app.add_option("--tick-phase", o->tick_phase,
                  "realtime: tick this fraction of sigma after the nominal instant, in [0, 0.5); "
                  "'spread' gives agent i (i - 1) / N * 0.5")

@@ -4,9 +4,4 @@
 
 #include "agent/agent_node.h"
 
-int main(int argc, char** argv) {
-  CLI::App app{"One UAV of the swarm (paper Eq. 12/21 over Fast DDS).", "skein-agent"};
-  skein::agent::AgentOptions options;
-  skein::agent::AddAgentOptions(app, &options);
-  return skein::cli::RunMain(app, argc, argv, [&] { return skein::agent::RunAgent(options); });
-}
+int main(int argc, char** argv) { return skein::agent::AgentMain(argc, argv); }

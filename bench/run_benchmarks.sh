@@ -4,8 +4,8 @@
 #   N, graph, skein agent-steps/s, numpy agent-steps/s, ratio
 # for N = 4, 256, 4096 on a ring and on a random 6-regular graph (tau_m = 2, p = 0.7).
 #
-# Usage: bench/run_benchmarks.sh [path/to/skein_bench]
-#   SKEIN_BENCH  the benchmark binary (default build/skein_bench; the first argument wins)
+# Usage: bench/run_benchmarks.sh [path/to/skein-bench]
+#   SKEIN_BENCH  the benchmark binary (default build/skein-bench; the first argument wins)
 #   OUT_DIR      where the JSON results go (default build/bench)
 #   REPS         repetitions of every measurement (default 3); the table shows medians
 #   PYTHON       interpreter for the peer (default /usr/bin/python3, Debian's python3-numpy; the
@@ -31,7 +31,7 @@ pin=()
 if [[ -n "${PIN_CPU:-}" ]]; then pin=(taskset -c "$PIN_CPU"); fi
 
 if [[ ! -x "$bench" ]]; then
-  echo "run_benchmarks.sh: no benchmark binary at $bench (build the skein_bench target)" >&2
+  echo "run_benchmarks.sh: no benchmark binary at $bench (build the skein-bench target)" >&2
   exit 1
 fi
 mkdir -p "$out_dir"

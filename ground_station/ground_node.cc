@@ -53,6 +53,7 @@ std::string JoinAgents(const std::vector<std::pair<int, std::int64_t>>& agents) 
 
 std::vector<int> Ids(const std::vector<std::pair<int, std::int64_t>>& agents) {
   std::vector<int> ids;
+  ids.reserve(agents.size());
   for (const auto& a : agents) ids.push_back(a.first);
   return ids;
 }
@@ -226,6 +227,16 @@ int RunExport(const ExportOptions& o) {
   std::cout << "states: " << r.states_path << " (" << r.state_rows << " rows)\n"
             << "links: " << r.links_path << " (" << r.link_rows << " rows)\n";
   return cli::kExitOk;
+}
+
+int GroundMain(int argc, const char* const* argv) noexcept {
+  return cli::RunMain<GroundCommandLine>(
+      argc, argv, "skein-ground",
+      "Headless ground station: publishes the mission, records the swarm into SQLite, prints the "
+      "summary.",
+      AddGroundCommandLine, [](const GroundCommandLine& c) {
+        return c.export_command->parsed() ? RunExport(c.export_options) : RunGround(c.run);
+      });
 }
 
 }  // namespace skein::ground

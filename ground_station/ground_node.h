@@ -20,4 +20,7 @@ int RunGround(const GroundOptions& options);
 /// skein-ground export. @returns the exit code.
 int RunExport(const ExportOptions& options);
 
+/// skein-ground's main (a run, or `export`). @returns the exit code.
+int GroundMain(int argc, const char* const* argv) noexcept;
+
 }  // namespace skein::ground

@@ -6,34 +6,35 @@ void AddGroundOptions(CLI::App& app, GroundOptions* o) {
   cli::AddConfigOption(app, &o->config_path);
   cli::AddDdsOptions(app, &o->dds);
   app.add_option("--db", o->db_path, "SQLite recording to create (must not exist)")
+      ->type_name("FILE")
       ->default_str("skein_<scenario>_<UTC time>.db");
   cli::AddModeOption(app, &o->mode);
   app.add_option("--steps", o->steps, "override the scenario's number of steps")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::Positive());
   app.add_option("--start-delay", o->start_delay_s,
                  "realtime: the mission starts this many seconds after publishing")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::NonNegative());
   app.add_option("--expect-readers", o->expect_readers,
                  "wait until this many mission readers (the agents, plus netem) and every agent's "
                  "state writer (and, with netem, its link-status writer) have matched before "
                  "publishing")
       ->default_str("N (the agents)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::NonNegative());
   app.add_option("--match-timeout", o->match_timeout_s,
                  "publish anyway after waiting this many seconds for the swarm")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::NonNegative());
   app.add_option("--step-timeout", o->step_timeout_s,
                  "seconds to wait for a step's missing states; an agent silent this long after "
                  "reporting counts as lost")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(cli::Positive());
   app.add_option("--timeout", o->timeout_s,
                  "give up (exit 1) if the agents have not finished after this many seconds; 0: "
                  "none")
       ->default_str("realtime: start delay + steps * sigma + 30; lockstep: none")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::NonNegative());
   app.add_flag("--json", o->json, "print the summary as JSON on stdout");
   cli::AddStatsJsonOption(app, &o->stats_json);
 }
@@ -45,6 +46,11 @@ CLI::App* AddExportCommand(CLI::App& app, ExportOptions* o) {
   cmd->add_option("--db", o->db_path, "the SQLite recording")->required();
   cmd->add_option("--out", o->out_dir, "directory for states.csv and links.csv")->required();
   return cmd;
+}
+
+void AddGroundCommandLine(CLI::App& app, GroundCommandLine* c) {
+  AddGroundOptions(app, &c->run);
+  c->export_command = AddExportCommand(app, &c->export_options);
 }
 
 RunSettings ResolveRunSettings(const GroundOptions& o, const core::SwarmSpec& spec) {

@@ -47,7 +47,15 @@ struct ExportOptions {
   std::string out_dir;
 };
 
+/// The whole command line: a run, or the `export` subcommand.
+struct GroundCommandLine {
+  GroundOptions run;
+  ExportOptions export_options;
+  const CLI::App* export_command = nullptr;  ///< parsed() when `export` was given
+};
+
 void AddGroundOptions(CLI::App& app, GroundOptions* options);
 CLI::App* AddExportCommand(CLI::App& app, ExportOptions* options);
+void AddGroundCommandLine(CLI::App& app, GroundCommandLine* command_line);
 
 }  // namespace skein::ground

@@ -5,17 +5,4 @@
 
 #include "ground_station/ground_node.h"
 
-int main(int argc, char** argv) {
-  CLI::App app{
-      "Headless ground station: publishes the mission, records the swarm into SQLite, "
-      "prints the summary.",
-      "skein-ground"};
-  skein::ground::GroundOptions options;
-  skein::ground::AddGroundOptions(app, &options);
-  skein::ground::ExportOptions export_options;
-  const CLI::App* export_cmd = skein::ground::AddExportCommand(app, &export_options);
-  return skein::cli::RunMain(app, argc, argv, [&] {
-    return export_cmd->parsed() ? skein::ground::RunExport(export_options)
-                                : skein::ground::RunGround(options);
-  });
-}
+int main(int argc, char** argv) { return skein::ground::GroundMain(argc, argv); }

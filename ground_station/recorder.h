@@ -125,7 +125,7 @@ class Recorder {
   /// Stores the state part of `s` in row (s.step, s.agent_id) and, for s.step >= 1, its input
   /// part in row (s.step - 1, s.agent_id). Either half replaces only its own columns, so the
   /// halves may arrive in any order. `sigma_s` gives t_s.
-  void RecordState(const StateSample& s, double sigma_s);
+  void RecordState(const StateSample& in, double sigma_s);
   /// INSERT OR REPLACE of one link's state at `step`; the delays are stored only when alive.
   void RecordLink(std::int64_t step, int i, int j, bool alive, int delay_ij, int delay_ji);
   void RecordEvent(std::int64_t t_ns, const std::string& kind, const std::string& detail);

@@ -445,4 +445,13 @@ int PublishChange(const SetOptions& options, const cli::DdsOptions& dds_options)
   return cli::kExitOk;
 }
 
+int NetemMain(int argc, const char* const* argv) noexcept {
+  return cli::RunMain<NetemCommandLine>(
+      argc, argv, "skein-netem",
+      "Link-failure and delay emulator between skein agents (and the lockstep clock).",
+      AddNetemCommandLine, [](const NetemCommandLine& c) {
+        return c.set_command->parsed() ? PublishChange(c.set, c.run.dds) : RunNetem(c.run);
+      });
+}
+
 }  // namespace skein::netem

@@ -41,4 +41,7 @@ int RunNetem(const NetemOptions& options);
 /// @returns 0 once published, 1 if no running netem was found.
 int PublishChange(const SetOptions& options, const cli::DdsOptions& dds);
 
+/// skein-netem's main (a run, or `set`). @returns the exit code.
+int NetemMain(int argc, const char* const* argv) noexcept;
+
 }  // namespace skein::netem

@@ -11,11 +11,11 @@ void AddNetemOptions(CLI::App& app, NetemOptions* o) {
   app.add_option("--startup-timeout", o->startup_timeout_s,
                  "seconds to wait for the mission and every agent")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(cli::Positive());
   app.add_option("--agent-timeout", o->agent_timeout_s,
                  "lockstep: seconds of silence before an agent is presumed dead")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(cli::Positive());
   cli::AddRtPriorityOption(app, &o->rt_priority, "relay loop");
   cli::AddStatsJsonOption(app, &o->stats_json);
 }
@@ -28,9 +28,14 @@ CLI::App* AddSetCommand(CLI::App& app, SetOptions* o) {
   set->add_option("change", o->change_path, "the change YAML")->required();
   set->add_option("--match-timeout", o->match_timeout_s, "seconds to look for a running netem")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(cli::Positive());
   set->fallthrough();
   return set;
+}
+
+void AddNetemCommandLine(CLI::App& app, NetemCommandLine* c) {
+  AddNetemOptions(app, &c->run);
+  c->set_command = AddSetCommand(app, &c->set);
 }
 
 }  // namespace skein::netem

@@ -27,8 +27,16 @@ struct SetOptions {
   double match_timeout_s = 10.0;  ///< how long to look for a running netem
 };
 
+/// The whole command line: a run, or the `set` subcommand.
+struct NetemCommandLine {
+  NetemOptions run;
+  SetOptions set;
+  const CLI::App* set_command = nullptr;  ///< parsed() when `set` was given
+};
+
 void AddNetemOptions(CLI::App& app, NetemOptions* options);
 /// Adds the `set` subcommand; --qos and --domain given after it reach the parent's options.
 CLI::App* AddSetCommand(CLI::App& app, SetOptions* options);
+void AddNetemCommandLine(CLI::App& app, NetemCommandLine* command_line);
 
 }  // namespace skein::netem

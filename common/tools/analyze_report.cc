@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -385,6 +386,15 @@ int RunAnalyze(const AnalyzeOptions& options, std::ostream& out) {
     PrintText(report, out);
   }
   return cli::kExitOk;
+}
+
+int AnalyzeMain(int argc, const char* const* argv) noexcept {
+  return cli::RunMain<AnalyzeOptions>(
+      argc, argv, "skein-analyze",
+      "Stability analyses of a skein scenario: Theorem 1 (printed and corrected), Jury, "
+      "worst-case constant-delay margins, mean-square radius, Lyapunov exponents and the paper's "
+      "Algorithm 1.",
+      AddAnalyzeOptions, [](const AnalyzeOptions& o) { return RunAnalyze(o, std::cout); });
 }
 
 }  // namespace skein::tools

@@ -75,4 +75,7 @@ nlohmann::json ReportToJson(const Report& report);
 /// BuildReport, then the report on `out` (JSON with --json). @returns 0.
 int RunAnalyze(const AnalyzeOptions& options, std::ostream& out);
 
+/// skein-analyze's main (the report on stdout). @returns the exit code.
+int AnalyzeMain(int argc, const char* const* argv) noexcept;
+
 }  // namespace skein::tools

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <iostream>
 #include <limits>
 #include <memory>
 
@@ -23,7 +24,7 @@ void AddSimOptions(CLI::App& app, SimOptions* o) {
   app.add_option("--links-csv", o->links_csv, "write the per-step link states to this CSV");
   app.add_flag("--json", o->json, "print the summary as JSON on stdout");
   app.add_option("--steps", o->steps, "override the number of steps (default: the config's)")
-      ->check(CLI::Range(std::int64_t{1}, std::numeric_limits<std::int64_t>::max()));
+      ->check(cli::Positive());
   app.add_option("--seed", o->seed, "override the random seed (default: the config's)");
   app.add_flag("--compensate", o->compensate,
                "compare delayed samples with the reference at their own step");
@@ -91,6 +92,12 @@ int RunSim(const SimOptions& o, std::ostream& out) {
     spdlog::info("{} agent-steps in {:.6g} s", spec.steps * spec.num_agents, elapsed);
   }
   return cli::kExitOk;
+}
+
+int SimMain(int argc, const char* const* argv) noexcept {
+  return cli::RunMain<SimOptions>(
+      argc, argv, "skein-sim", "Reference simulator of the hybrid-delay formation protocol.",
+      AddSimOptions, [](const SimOptions& o) { return RunSim(o, std::cout); });
 }
 
 }  // namespace skein::tools

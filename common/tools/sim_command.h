@@ -34,4 +34,7 @@ void AddSimOptions(CLI::App& app, SimOptions* options);
 /// written.
 int RunSim(const SimOptions& options, std::ostream& out);
 
+/// skein-sim's main (the report on stdout). @returns the exit code.
+int SimMain(int argc, const char* const* argv) noexcept;
+
 }  // namespace skein::tools

@@ -146,19 +146,19 @@ void AddHopBenchOptions(CLI::App& app, HopBenchOptions* o) {
       ->check(CLI::IsMember({"raw", "relay"}))
       ->group(internal);
   app.add_option("--count", o->count, "pub, sub: samples including the warm-up")
-      ->check(CLI::Range(std::int64_t{1}, std::numeric_limits<std::int64_t>::max()))
+      ->check(cli::Positive())
       ->group(internal);
   app.add_option("--start-time-ns", o->start_time_ns, "pub: CLOCK_REALTIME of step 0")
       ->group(internal);
   app.add_option("--t-m", o->t_m_s, "pub, sub: t_m for the QoS timing [s] (default: 2 / rate)")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::Positive())
       ->group(internal);
   app.add_option("--ready", o->ready_path, "sub: file created once the reader is ready")
       ->group(internal);
   app.add_option("--out", o->out_path, "sub: where to write the received samples")->group(internal);
   app.add_option("--timeout", o->timeout_s, "sub: give up after this many seconds")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber)
+      ->check(cli::Positive())
       ->group(internal);
 }
 
@@ -764,11 +764,9 @@ int RunHopBench(const HopBenchOptions& o) {
 }  // namespace skein::bench
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  return skein::cli::RunMain<skein::bench::HopBenchOptions>(
+      argc, argv, skein::bench::kProgram,
       "DDS one-hop latency vs agent -> netem -> agent latency (AgentState, same QoS and "
       "transport).",
-      skein::bench::kProgram};
-  skein::bench::HopBenchOptions options;
-  skein::bench::AddHopBenchOptions(app, &options);
-  return skein::cli::RunMain(app, argc, argv, [&] { return skein::bench::RunHopBench(options); });
+      skein::bench::AddHopBenchOptions, skein::bench::RunHopBench);
 }

@@ -61,22 +61,25 @@ int Inject(const InjectOptions& o) {
   return cli::kExitOk;
 }
 
+void AddInjectOptions(CLI::App& app, InjectOptions* o) {
+  skein::cli::AddDdsOptions(app, &o->dds);
+  app.add_option("--kind", o->kind, "what to send")
+      ->check(CLI::IsMember({"spoofed", "nan", "future", "unknown", "all"}))
+      ->capture_default_str();
+  app.add_option("--name", o->name, "participant name to use")->capture_default_str();
+  app.add_option("--claim", o->claim, "agent id the samples claim to be")->capture_default_str();
+  app.add_option("--duration", o->duration_s, "seconds to keep publishing")
+      ->capture_default_str()
+      ->check(skein::cli::Positive());
+  app.add_option("--rate", o->rate_hz, "rounds of samples per second")
+      ->capture_default_str()
+      ->check(skein::cli::Positive());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Publishes bad agent states (a hostile peer for tests).", "skein-inject"};
-  InjectOptions o;
-  skein::cli::AddDdsOptions(app, &o.dds);
-  app.add_option("--kind", o.kind, "what to send")
-      ->check(CLI::IsMember({"spoofed", "nan", "future", "unknown", "all"}))
-      ->capture_default_str();
-  app.add_option("--name", o.name, "participant name to use")->capture_default_str();
-  app.add_option("--claim", o.claim, "agent id the samples claim to be")->capture_default_str();
-  app.add_option("--duration", o.duration_s, "seconds to keep publishing")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--rate", o.rate_hz, "rounds of samples per second")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  return skein::cli::RunMain(app, argc, argv, [&] { return Inject(o); });
+  return skein::cli::RunMain<InjectOptions>(
+      argc, argv, "skein-inject", "Publishes bad agent states (a hostile peer for tests).",
+      AddInjectOptions, Inject);
 }

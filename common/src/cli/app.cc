@@ -1,35 +1,94 @@
 #include "skein/cli/app.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
-#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fmt/ranges.h>
 
 #include "skein/cli/log.h"
 #include "skein/config/load.h"
 
 namespace skein::cli {
 
+namespace {
+
+// A validator of a finite number that `ok` accepts, described as `what`.
+CLI::Validator NumberCheck(const std::string& what, bool (*ok)(double)) {
+  return CLI::Validator(
+      [what, ok](const std::string& text) -> std::string {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          return "not a number: " + text;
+        }
+        if (used != text.size() || !std::isfinite(v) || !ok(v)) {
+          return "must be a finite number " + what + ", not " + text;
+        }
+        return "";
+      },
+      what);
+}
+
+// A string option that takes one of `names`, stored through `set`.
+template <class T>
+CLI::Option* AddChoice(CLI::App& app, const std::string& name, T* out,
+                       const std::vector<std::pair<std::string, T>>& choices,
+                       const std::string& help, const std::string& default_name) {
+  std::vector<std::string> names;
+  names.reserve(choices.size());
+  for (const auto& c : choices) names.push_back(c.first);
+  return app
+      .add_option_function<std::string>(
+          name,
+          [out, choices](const std::string& v) {
+            for (const auto& c : choices) {
+              if (c.first == v) *out = c.second;
+            }
+          },
+          help)
+      ->check(CLI::IsMember(names).description(""))  // the type name lists them
+      ->type_name(fmt::format("{}", fmt::join(names, "|")))
+      ->default_str(default_name);
+}
+
+}  // namespace
+
+const CLI::Validator& Positive() {
+  static const CLI::Validator v = NumberCheck("> 0", [](double x) { return x > 0; });
+  return v;
+}
+
+const CLI::Validator& NonNegative() {
+  static const CLI::Validator v = NumberCheck(">= 0", [](double x) { return x >= 0; });
+  return v;
+}
+
 std::string_view ModeName(RunMode mode) {
   return mode == RunMode::kRealtime ? "realtime" : "lockstep";
 }
 
 CLI::Option* AddConfigOption(CLI::App& app, std::string* path) {
-  return app.add_option("--config", *path, "swarm scenario YAML (config/README.md)");
+  return app.add_option("--config", *path, "swarm scenario YAML (config/README.md)")
+      ->type_name("FILE");
 }
 
 CLI::Option* AddModeOption(CLI::App& app, RunMode* mode) {
-  const std::map<std::string, RunMode> modes{{"lockstep", RunMode::kLockstep},
-                                             {"realtime", RunMode::kRealtime}};
-  return app
-      .add_option("--mode", *mode,
-                  "lockstep (netem is the clock; a step is logical time) or realtime (every "
-                  "process ticks every sigma)")
-      ->transform(CLI::CheckedTransformer(modes))
-      ->default_str("lockstep");
+  return AddChoice<RunMode>(app, "--mode", mode,
+                            {{"lockstep", RunMode::kLockstep}, {"realtime", RunMode::kRealtime}},
+                            "lockstep (netem is the clock; a step is logical time) or realtime "
+                            "(every process ticks every sigma)",
+                            std::string(ModeName(*mode)));
 }
 
 CLI::Option* AddStatsJsonOption(CLI::App& app, std::string* path) {
-  return app.add_option("--stats-json", *path, "write this process's counters to FILE at exit");
+  return app.add_option("--stats-json", *path, "write this process's counters to FILE at exit")
+      ->type_name("FILE");
 }
 
 CLI::Option* AddRtPriorityOption(CLI::App& app, int* priority, const std::string& loop) {
@@ -44,7 +103,8 @@ CLI::Option* AddRtPriorityOption(CLI::App& app, int* priority, const std::string
 
 void AddDdsOptions(CLI::App& app, DdsOptions* options) {
   app.add_option("--qos", options->qos_path,
-                 "DDS settings YAML (config/qos.yaml); default: $SKEIN_QOS, else built-in");
+                 "DDS settings YAML (config/qos.yaml); default: $SKEIN_QOS, else built-in")
+      ->type_name("FILE");
   app.add_option("--domain", options->domain, "override the DDS domain id")
       ->check(CLI::Range(0, config::kMaxDomainId));
 }
@@ -67,34 +127,52 @@ LoadedDds LoadDds(const DdsOptions& options) {
 void SetLogName(std::string_view name) { InitLogging(name, spdlog::default_logger()->level()); }
 
 int RunMain(CLI::App& app, int argc, const char* const* argv, const std::function<int()>& body) {
-  const std::map<std::string, LogLevel> levels{
-      {"trace", LogLevel::trace}, {"debug", LogLevel::debug}, {"info", LogLevel::info},
-      {"warn", LogLevel::warn},   {"error", LogLevel::err},   {"critical", LogLevel::critical},
-      {"off", LogLevel::off}};
   LogLevel level = LogLevel::info;
-  app.add_option("--log-level", level, "trace, debug, info, warn, error, critical or off")
-      ->transform(CLI::CheckedTransformer(levels))
-      ->default_str("info");
+  AddChoice<LogLevel>(app, "--log-level", &level,
+                      {{"trace", LogLevel::trace},
+                       {"debug", LogLevel::debug},
+                       {"info", LogLevel::info},
+                       {"warn", LogLevel::warn},
+                       {"error", LogLevel::err},
+                       {"critical", LogLevel::critical},
+                       {"off", LogLevel::off}},
+                      "how much to log on stderr", "info");
   const std::string program = app.get_name();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);  // prints the help (rc 0) or the error
-    return rc == 0 ? kExitOk : kExitUsage;
-  }
-  InitLogging(program, level);
-  try {
-    return body();
-  } catch (const UsageError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // help
     std::cerr << program << ": " << e.what() << "\nRun with --help for more information.\n";
     return kExitUsage;
-  } catch (const config::ConfigError& e) {
-    std::cerr << e.what() << '\n';
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    std::cerr << program << ": " << e.what() << '\n';
+  }
+  InitLogging(program, level);
+  return internal::Guard(program.c_str(), body);
+}
+
+namespace internal {
+
+int Guard(const char* program, const std::function<int()>& main) noexcept {
+  try {
+    try {
+      return main();
+    } catch (const UsageError& e) {
+      std::cerr << program << ": " << e.what() << "\nRun with --help for more information.\n";
+      return kExitUsage;
+    } catch (const config::ConfigError& e) {
+      std::cerr << e.what() << '\n';
+      return kExitUsage;
+    } catch (const std::exception& e) {
+      std::cerr << program << ": " << e.what() << '\n';
+      return kExitFailure;
+    } catch (...) {
+      std::cerr << program << ": unknown failure\n";
+      return kExitFailure;
+    }
+  } catch (...) {  // writing the message failed
     return kExitFailure;
   }
 }
+
+}  // namespace internal
 
 }  // namespace skein::cli

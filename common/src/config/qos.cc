@@ -122,11 +122,11 @@ class QosParser : private internal::Reader {
 
   /// "" or the path of an existing file, resolved against base_dir_ if relative.
   std::string ProfilesFile(const Item& item) const {
-    const std::string text = String(item);
+    std::string text = String(item);
     if (text.empty()) return text;
     std::filesystem::path path(text);
     if (path.is_relative() && !base_dir_.empty()) path = base_dir_ / path;
-    const std::string resolved = path.string();
+    std::string resolved = path.string();
     const std::string shown = "'" + text + "'" + (resolved == text ? "" : " (" + resolved + ")");
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) {

@@ -107,7 +107,7 @@ class Evaluator {
       for (const Neighbour& nb : in_[i]) add_atom(i, nb.j, d.channel[nb.channel], 1.0);
     }
     for (int m = 0; m <= big_l; ++m) {
-      f.block(n_ * (m + 1), n_ * m, n_, n_).setIdentity();
+      f.block(Eigen::Index{n_} * (m + 1), Eigen::Index{n_} * m, n_, n_).setIdentity();
     }
     return f;
   }
@@ -436,7 +436,7 @@ int ConstantDelays::MaxDelay() const {
 ConstantDelays ConstantDelays::Zero(const Topology& topology) {
   ConstantDelays d;
   d.internal.assign(topology.num_agents(), 0);
-  d.channel.assign(2 * topology.num_edges(), 0);
+  d.channel.assign(2 * static_cast<std::size_t>(topology.num_edges()), 0);
   return d;
 }
 

@@ -27,7 +27,7 @@ DelayModel::DelayModel(const DelayModelSpec& spec, const Topology& topology, int
     CheckLaw(internal_[i], tau_m, "internal delay of agent " + std::to_string(i + 1));
   }
   for (int i = 0; i < n; ++i) internal_hash_.push_back(EntityHash(DrawStream::kInternalDelay, i));
-  channel_hash_.resize(2 * topology.num_edges());
+  channel_hash_.resize(2 * static_cast<std::size_t>(topology.num_edges()));
   for (int e = 0; e < topology.num_edges(); ++e) {
     const Edge& ed = topology.edges()[e];
     channel_hash_[Topology::ChannelId(e, ed.i, ed.j)] =
@@ -35,7 +35,7 @@ DelayModel::DelayModel(const DelayModelSpec& spec, const Topology& topology, int
     channel_hash_[Topology::ChannelId(e, ed.j, ed.i)] =
         EntityHash(DrawStream::kChannelDelay, ChannelEntity(ed.j, ed.i));
   }
-  channel_.assign(2 * topology.num_edges(), spec.channel_default);
+  channel_.assign(2 * static_cast<std::size_t>(topology.num_edges()), spec.channel_default);
   CheckLaw(spec.channel_default, tau_m, "channel default");
   for (const ChannelDelayOverride& o : spec.channel_per_link) {
     int found = -1;

@@ -35,7 +35,7 @@ Eigen::MatrixXd CalcErrorSystemMatrix(const Topology& topology, const Gains& gai
     phi(row + 1, col + 1) -= (1.0 + alive_degree) * gk2;
   }
   for (int l = 0; l < tau_m; ++l) {
-    phi.block(block * (l + 1), block * l, block, block).setIdentity();
+    phi.block(Eigen::Index{block} * (l + 1), Eigen::Index{block} * l, block, block).setIdentity();
   }
   return phi;
 }

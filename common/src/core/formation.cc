@@ -5,9 +5,8 @@
 
 namespace skein::core {
 
-Formation::Formation(const FormationSpec& spec, int num_agents, double sigma_s)
+Formation::Formation(const FormationSpec& spec, int num_agents)
     : kind_(spec.kind),
-      sigma_s_(sigma_s),
       radius_m_(spec.radius_m),
       omega_(2.0 * std::numbers::pi / spec.period_steps),
       static_(spec.kind == FormationSpec::Kind::kLine ||

@@ -142,7 +142,7 @@ PairOrbits CalcPairOrbits(int n, const std::vector<std::vector<int>>& group) {
     for (int b = a; b < n; ++b) {
       if (o.orbit_of[PackedIndex(n, a, b)] >= 0) continue;
       const int id = static_cast<int>(o.rep.size());
-      o.rep.push_back({a, b});
+      o.rep.emplace_back(a, b);
       o.members.emplace_back();
       for (const std::vector<int>& g : group) {
         int x = g[a], y = g[b];
@@ -205,8 +205,9 @@ MeanSquareOperator::MeanSquareOperator(const Topology& topology, const Gains& ga
     // C: A~ on the diagonal blocks of block row 0, identity shifts below.
     const int block = 2 * nn;
     for (int i = 0; i < nn; ++i) {
-      c_rows_[2 * i] = {{2 * i, 1.0}, {2 * i + 1, sigma_s}};
-      c_rows_[2 * i + 1] = {{2 * i + 1, 1.0}};
+      const auto row = 2 * static_cast<std::size_t>(i);
+      c_rows_[row] = {{2 * i, 1.0}, {2 * i + 1, sigma_s}};
+      c_rows_[row + 1] = {{2 * i + 1, 1.0}};
       u_row_[i] = 2 * i + 1;
     }
     for (int l = 0; l < tau_m; ++l) {
@@ -259,7 +260,7 @@ MeanSquareOperator::MeanSquareOperator(const Topology& topology, const Gains& ga
       for (int k = 0; k < 2; ++k) dense[g.index[k]] += p * g.coef[k];
     }
     for (int k = 0; k < n_; ++k) {
-      if (dense[k] != 0.0) u.g_bar.push_back({k, dense[k]});
+      if (dense[k] != 0.0) u.g_bar.emplace_back(k, dense[k]);
     }
     vars_of_row_[i].push_back(static_cast<int>(vars_.size()));
     vars_.push_back(std::move(u));

@@ -18,7 +18,7 @@ void NetworkProcess::Draw(std::int64_t step, NetworkRealization* out) {
   const int n = topology_.num_agents();
   out->internal_delay.resize(n);
   for (int i = 0; i < n; ++i) out->internal_delay[i] = delays_.InternalDelay(key, i);
-  out->channel_delay.resize(2 * topology_.num_edges());
+  out->channel_delay.resize(2 * static_cast<std::size_t>(topology_.num_edges()));
   for (int e = 0; e < topology_.num_edges(); ++e) {
     const Edge& ed = topology_.edges()[e];
     const int c_ij = Topology::ChannelId(e, ed.i, ed.j);

@@ -6,7 +6,7 @@ ReferenceModel::ReferenceModel(const SwarmSpec& spec)
     : num_agents_(spec.num_agents),
       sigma_s_(spec.sigma_s),
       printed_(spec.formation.kind == FormationSpec::Kind::kCirclePrinted),
-      formation_(spec.formation, spec.num_agents, spec.sigma_s) {
+      formation_(spec.formation, spec.num_agents) {
   for (const TrajectorySpec& t : spec.deployment) trajectories_.emplace_back(t, spec.sigma_s);
 }
 

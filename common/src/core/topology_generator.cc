@@ -104,7 +104,7 @@ std::vector<Edge> RandomRegularEdges(int n, int degree, std::uint64_t seed) {
       accepted = true;
       for (int k = 0; k < n && accepted; k += 2) {
         accepted =
-            !linked(perm[static_cast<std::size_t>(k)], perm[static_cast<std::size_t>(k + 1)]);
+            !linked(perm[static_cast<std::size_t>(k)], perm[static_cast<std::size_t>(k) + 1]);
       }
     }
     if (!accepted) {
@@ -115,7 +115,7 @@ std::vector<Edge> RandomRegularEdges(int n, int degree, std::uint64_t seed) {
     }
     for (int k = 0; k < n; k += 2) {
       const int a = perm[static_cast<std::size_t>(k)];
-      const int b = perm[static_cast<std::size_t>(k + 1)];
+      const int b = perm[static_cast<std::size_t>(k) + 1];
       neighbours[static_cast<std::size_t>(a)].push_back(b);
       neighbours[static_cast<std::size_t>(b)].push_back(a);
       edges.push_back({std::min(a, b), std::max(a, b)});

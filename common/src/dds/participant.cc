@@ -157,9 +157,9 @@ Participant::~Participant() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
-fdds::Topic* Participant::GetTopic(const std::string& topic_name, fdds::TypeSupport type) {
+fdds::Topic* Participant::GetTopic(const std::string& topic_name, const fdds::TypeSupport& type) {
   if (const auto it = topics_.find(topic_name); it != topics_.end()) return it->second;
-  const std::string type_name = type.get_type_name();
+  const std::string& type_name = type.get_type_name();
   if (participant_->find_type(type_name).empty() &&
       type.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("cannot register DDS type " + type_name);

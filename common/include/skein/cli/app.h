@@ -33,6 +33,11 @@ class UsageError : public std::runtime_error {
 enum class RunMode { kLockstep, kRealtime };
 std::string_view ModeName(RunMode mode);
 
+/// Checks with short help text (CLI11's PositiveNumber prints a 300-digit range): a finite number
+/// > 0, and a finite number >= 0. NaN is refused.
+const CLI::Validator& Positive();
+const CLI::Validator& NonNegative();
+
 /// --config FILE: the scenario YAML (config/README.md).
 CLI::Option* AddConfigOption(CLI::App& app, std::string* path);
 /// --mode lockstep|realtime.
@@ -62,6 +67,26 @@ LoadedDds LoadDds(const DdsOptions& options);
 /// body's; 0 for --help; 2 for a parse error, UsageError or config::ConfigError; 1 for any other
 /// exception. Errors name the program and, for usage errors, point at --help.
 int RunMain(CLI::App& app, int argc, const char* const* argv, const std::function<int()>& body);
+
+namespace internal {
+/// Runs `main`, turning any exception that escapes it into an exit code and a message.
+int Guard(const char* program, const std::function<int()>& main) noexcept;
+}  // namespace internal
+
+/// The whole main of a binary: builds its command line (`add` puts the options into an Options),
+/// then RunMain with `run(options)` as the body. Nothing escapes, from building the command line
+/// either. Usage: `int main(int argc, char** argv) { return Main(argc, argv); }` with Main calling
+/// this.
+template <class Options>
+int RunMain(int argc, const char* const* argv, const char* name, const char* description,
+            void (*add)(CLI::App&, Options*), int (*run)(const Options&)) noexcept {
+  return internal::Guard(name, [&] {
+    CLI::App app{description, name};
+    Options options;
+    add(app, &options);
+    return RunMain(app, argc, argv, [&] { return run(options); });
+  });
+}
 
 /// Renames the process in log lines (e.g. "agent 3" once the id is known), keeping the level.
 void SetLogName(std::string_view name);

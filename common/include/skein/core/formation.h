@@ -32,7 +32,7 @@ struct CirclePhase {
 class Formation {
  public:
   /// @pre spec has been validated (offsets has N entries for kOffsets, period_steps >= 2).
-  Formation(const FormationSpec& spec, int num_agents, double sigma_s);
+  Formation(const FormationSpec& spec, int num_agents);
 
   /// The circle phase at `step` (unused by static formations).
   CirclePhase PhaseAt(std::int64_t step) const;
@@ -42,7 +42,6 @@ class Formation {
 
  private:
   FormationSpec::Kind kind_;
-  double sigma_s_;
   double radius_m_;
   double omega_;
   bool static_;

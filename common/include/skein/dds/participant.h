@@ -48,7 +48,7 @@ class Participant {
 
   /// The topic `topic_name` of `type` (registered on first use), created once and cached.
   eprosima::fastdds::dds::Topic* GetTopic(const std::string& topic_name,
-                                          eprosima::fastdds::dds::TypeSupport type);
+                                          const eprosima::fastdds::dds::TypeSupport& type);
 
   /// The participant name of the process whose writer sent a sample, from discovery; empty if that
   /// participant has not been discovered (which a reader treats as an unknown writer). The view
