@@ -190,9 +190,12 @@ skein_gtest(skein_ground_tests LIBS skein_ground_lib SOURCES tests/ground/record
 skein_gtest(skein_tools_tests LIBS skein_tools SOURCES tests/tools/analyze_report_test.cc
   tests/tools/sim_command_test.cc)
 # The realtime loops' per-tick work allocates nothing (a global operator new that counts; its own
-# binary, so the counting replaces no other test's allocator).
-skein_gtest(skein_alloc_tests LIBS skein_agent_lib skein_netem_lib SOURCES
-  tests/alloc/realtime_alloc_test.cc)
+# binary, so the counting replaces no other test's allocator). Not under the sanitizers, whose
+# runtime owns operator new.
+if(NOT SKEIN_SANITIZE)
+  skein_gtest(skein_alloc_tests LIBS skein_agent_lib skein_netem_lib SOURCES
+    tests/alloc/realtime_alloc_test.cc)
+endif()
 
 # CLI smoke tests: the shipped scenarios run through the real binaries.
 add_test(NAME cli.sim_paper_json COMMAND skein-sim --config ${CMAKE_SOURCE_DIR}/config/paper_switching_tau2.yaml --json)
@@ -309,7 +312,10 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/skeinConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/skeinConfig.cmake ${CMAKE_BINARY_DIR}/skeinConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/skein)
-# A consumer project builds against the installed package and runs (tests/package/).
-add_test(NAME package.find_package COMMAND ${CMAKE_COMMAND}
-  -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
-  -DWORK_DIR=${CMAKE_BINARY_DIR}/package_test -P ${CMAKE_SOURCE_DIR}/tests/package/run.cmake)
+# A consumer project builds against the installed package and runs (tests/package/); not for the
+# sanitizer build, whose static libraries need the sanitizer runtime in the consumer too.
+if(NOT SKEIN_SANITIZE)
+  add_test(NAME package.find_package COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_BINARY_DIR}/package_test -P ${CMAKE_SOURCE_DIR}/tests/package/run.cmake)
+endif()

@@ -11,6 +11,7 @@
 
 #include "agent/neighbour_table.h"
 #include "agent/sample_acceptance.h"
+#include "skein/cli/clock.h"
 #include "skein/cli/log.h"
 #include "skein/core/agent_controller.h"
 #include "skein/core/sample_check.h"
@@ -78,7 +79,7 @@ class AgentCore {
   AgentCounters counters_;
   std::vector<int> last_neighbours_, neighbours_scratch_;
   std::vector<cli::LogThrottle> rejection_log_;  // per verdict
-  cli::LogThrottle link_log_{1, 1'000'000'000};
+  cli::LogThrottle link_log_{1, cli::kNsPerS};   // one line a second
 };
 
 }  // namespace skein::agent

@@ -38,7 +38,7 @@ mkdir -p "$out_dir"
 
 echo "== skein: $bench"
 "${pin[@]}" "$bench" --benchmark_filter='^BM_SimulatorStep_' --benchmark_repetitions="$reps" \
-  --benchmark_format=console --benchmark_out="$out_dir/skein_bench.json" \
+  --benchmark_format=console --benchmark_out="$out_dir/skein-bench.json" \
   --benchmark_out_format=json
 
 echo "== numpy peer: $python $here/peer_numpy.py (x$reps each)"
@@ -54,7 +54,7 @@ for g in "${graphs[@]}"; do
 done
 
 echo "== results (medians of $reps; JSON in $out_dir)"
-"$python" - "$out_dir/skein_bench.json" "$out_dir/peer_numpy.jsonl" <<'EOF'
+"$python" - "$out_dir/skein-bench.json" "$out_dir/peer_numpy.jsonl" <<'EOF'
 import json
 import statistics
 import sys

@@ -235,7 +235,7 @@ int GroundMain(int argc, const char* const* argv) noexcept {
       "Headless ground station: publishes the mission, records the swarm into SQLite, prints the "
       "summary.",
       AddGroundCommandLine, [](const GroundCommandLine& c) {
-        return c.export_command->parsed() ? RunExport(c.export_options) : RunGround(c.run);
+        return c.sub_given() ? RunExport(c.sub) : RunGround(c.run);
       });
 }
 

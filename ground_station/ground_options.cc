@@ -50,7 +50,7 @@ CLI::App* AddExportCommand(CLI::App& app, ExportOptions* o) {
 
 void AddGroundCommandLine(CLI::App& app, GroundCommandLine* c) {
   AddGroundOptions(app, &c->run);
-  c->export_command = AddExportCommand(app, &c->export_options);
+  c->sub_command = AddExportCommand(app, &c->sub);
 }
 
 RunSettings ResolveRunSettings(const GroundOptions& o, const core::SwarmSpec& spec) {

@@ -48,11 +48,7 @@ struct ExportOptions {
 };
 
 /// The whole command line: a run, or the `export` subcommand.
-struct GroundCommandLine {
-  GroundOptions run;
-  ExportOptions export_options;
-  const CLI::App* export_command = nullptr;  ///< parsed() when `export` was given
-};
+using GroundCommandLine = cli::CommandLine<GroundOptions, ExportOptions>;
 
 void AddGroundOptions(CLI::App& app, GroundOptions* options);
 CLI::App* AddExportCommand(CLI::App& app, ExportOptions* options);

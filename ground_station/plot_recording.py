@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Plots a run like the paper's figures, from states.csv and links.csv as written by
-`skein-sim --out DIR` or `skein_ground export --db PATH --out DIR`.
+`skein-sim --out DIR` or `skein-ground export --db PATH --out DIR`.
 
 Writes into --out:
   trajectories_3d.png   3-D trajectory of every agent (start o, end x)

@@ -38,7 +38,7 @@ constexpr int kDrawnSteps = 256;            // realtime: network draws kept for 
 constexpr double kTickRepeatS = 0.5;        // lockstep: re-announce a step (idempotent)
 constexpr double kFinishedAnnounceS = 0.1;  // lockstep: period of the final "finished" tick
 constexpr int kFinishedAnnouncements = 5;
-constexpr std::int64_t kMaxIdleWaitNs = 2'000'000;  // realtime: poll at least every 2 ms
+constexpr std::int64_t kMaxIdleWaitNs = 2 * cli::kNsPerMs;  // realtime: poll at least this often
 constexpr std::int64_t kProgressSteps = 500;
 
 bool ChangesNetwork(const config::NetemChange& c) { return c.p || c.tau_max_steps || c.links; }
@@ -220,7 +220,7 @@ class NetemNode::Impl {
       tick.expected_samples.assign(static_cast<std::size_t>(n), 0);
       for (const core::Delivery& d : deliveries) {
         const double delay_s = d.delay_steps * network_.spec.sigma_s;
-        if (delay_s > network_.drop_above_s + 1e-9) {
+        if (BeyondDropBound(delay_s, network_.drop_above_s)) {
           ++dropped_over_t_m_;
           continue;
         }
@@ -450,7 +450,7 @@ int NetemMain(int argc, const char* const* argv) noexcept {
       argc, argv, "skein-netem",
       "Link-failure and delay emulator between skein agents (and the lockstep clock).",
       AddNetemCommandLine, [](const NetemCommandLine& c) {
-        return c.set_command->parsed() ? PublishChange(c.set, c.run.dds) : RunNetem(c.run);
+        return c.sub_given() ? PublishChange(c.sub, c.run.dds) : RunNetem(c.run);
       });
 }
 

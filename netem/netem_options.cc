@@ -35,7 +35,7 @@ CLI::App* AddSetCommand(CLI::App& app, SetOptions* o) {
 
 void AddNetemCommandLine(CLI::App& app, NetemCommandLine* c) {
   AddNetemOptions(app, &c->run);
-  c->set_command = AddSetCommand(app, &c->set);
+  c->sub_command = AddSetCommand(app, &c->sub);
 }
 
 }  // namespace skein::netem

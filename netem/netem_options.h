@@ -28,11 +28,7 @@ struct SetOptions {
 };
 
 /// The whole command line: a run, or the `set` subcommand.
-struct NetemCommandLine {
-  NetemOptions run;
-  SetOptions set;
-  const CLI::App* set_command = nullptr;  ///< parsed() when `set` was given
-};
+using NetemCommandLine = cli::CommandLine<NetemOptions, SetOptions>;
 
 void AddNetemOptions(CLI::App& app, NetemOptions* options);
 /// Adds the `set` subcommand; --qos and --domain given after it reach the parent's options.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "skein/cli/clock.h"
 #include "skein/core/random.h"
 
 namespace skein::netem {
@@ -24,10 +25,14 @@ bool RelayQueue::PopDue(std::int64_t now_rt_ns, ScheduledSample* out) {
   return true;
 }
 
+bool BeyondDropBound(double delay_s, double drop_above_s) {
+  constexpr double kToleranceS = 1e-9;
+  return delay_s > drop_above_s + kToleranceS;
+}
+
 int ScheduleDeliveries(const core::Topology& topology, const core::NetworkRealization& r, int j,
                        std::int64_t s, const core::AgentState& state, std::int64_t source_time_ns,
                        const ScheduleParams& params, RelayQueue* queue) {
-  constexpr double kToleranceS = 1e-9;
   int dropped = 0;
   const int* nb = topology.neighbours_begin(j);
   const int* ne = topology.neighbour_edges_begin(j);
@@ -47,13 +52,13 @@ int ScheduleDeliveries(const core::Topology& topology, const core::NetworkRealiz
                      core::ChannelEntity(j, i));
       out.delay_s = core::ToUnit(u) * params.tau_m * params.sigma_s;
     }
-    if (out.delay_s > params.drop_above_s + kToleranceS) {
+    if (BeyondDropBound(out.delay_s, params.drop_above_s)) {
       ++dropped;
       continue;
     }
     out.for_step = s + out.delivery.delay_steps;
     out.source_time_ns = source_time_ns;
-    out.due_rt_ns = source_time_ns + static_cast<std::int64_t>(out.delay_s * 1e9);
+    out.due_rt_ns = source_time_ns + cli::SecondsToNs(out.delay_s);
     queue->Push(out);
   }
   return dropped;

@@ -46,11 +46,15 @@ struct ScheduleParams {
   int tau_m = 2;
 };
 
+/// True if a sample held `delay_s` must be dropped rather than relayed: its delay exceeds the drop
+/// bound (t_m) by more than 1 ns (a delay of tau_m sigma is t_m up to rounding).
+bool BeyondDropBound(double delay_s, double drop_above_s);
+
 /// Schedules agent j's state of step s (`state`, produced at `source_time_ns`) to every neighbour
 /// over a link alive in `r` (the draws of step s): due at source time + delay, where the delay is
 /// the channel's delay in steps times sigma, or with continuous_delay
 /// ToUnit(Draw(step key of s, kChannelDelay, channel j -> i)) tau_m sigma. A delay beyond
-/// drop_above_s (1 ns tolerance) is not scheduled. @returns how many were dropped.
+/// drop_above_s (BeyondDropBound) is not scheduled. @returns how many were dropped.
 int ScheduleDeliveries(const core::Topology& topology, const core::NetworkRealization& r, int j,
                        std::int64_t s, const core::AgentState& state, std::int64_t source_time_ns,
                        const ScheduleParams& params, RelayQueue* queue);

@@ -71,8 +71,15 @@ TEST_F(ScheduleTest, ContinuousDelaysComeFromTheChannelDelayStream) {
         core::ToUnit(core::Draw(core::MakeStepKey(99, 10), core::DrawStream::kChannelDelay,
                                 core::ChannelEntity(0, s.delivery.dst)));
     EXPECT_DOUBLE_EQ(s.delay_s, u * 2 * 0.2);
-    EXPECT_EQ(s.due_rt_ns, kSource + static_cast<std::int64_t>(s.delay_s * 1e9));
+    EXPECT_EQ(s.due_rt_ns, kSource + std::llround(s.delay_s * 1e9));
   }
+}
+
+TEST(DropBoundTest, ADelayOfExactlyTmIsKept) {
+  EXPECT_FALSE(BeyondDropBound(2 * 0.2, 0.4));  // 0.4 and 2 * 0.2 differ by rounding only
+  EXPECT_FALSE(BeyondDropBound(0.4 + 5e-10, 0.4));
+  EXPECT_TRUE(BeyondDropBound(0.4 + 2e-9, 0.4));
+  EXPECT_TRUE(BeyondDropBound(3 * 0.1, 0.2));
 }
 
 TEST(RelayQueueTest, PopsInDueOrderAndOnlyWhenDue) {

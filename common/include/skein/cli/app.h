@@ -55,6 +55,16 @@ struct DdsOptions {
 };
 void AddDdsOptions(CLI::App& app, DdsOptions* options);
 
+/// A command line with one subcommand (`skein-netem set`, `skein-ground export`): the options of a
+/// run, those of the subcommand, and whether the subcommand was given.
+template <class RunOptions, class SubOptions>
+struct CommandLine {
+  RunOptions run;
+  SubOptions sub;
+  const CLI::App* sub_command = nullptr;  ///< set when the subcommand is added
+  bool sub_given() const { return sub_command != nullptr && sub_command->parsed(); }
+};
+
 /// The loaded settings and the file they came from ("built-in defaults" if none).
 struct LoadedDds {
   config::DdsSettings settings;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// A runtime change for netem (`skein_netem --set F`): new link survival p, delay bound, delay
+/// A runtime change for netem (`skein-netem set F`): new link survival p, delay bound, delay
 /// law upper end, and/or link list, taking effect at a step boundary.
 
 #include <cstdint>
