@@ -11,6 +11,7 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include "skein/cli/log.h"
 #include "skein/dds/link_dst_filter.h"
 #include "skeinTypeObject.h"
 
@@ -153,8 +154,14 @@ Participant::Participant(const config::DdsSettings& settings, const std::string&
 }
 
 Participant::~Participant() {
+  // No discovery callback may reach the listener once it starts going away, even if the deletion
+  // below failed and the middleware kept the participant.
+  participant_->set_listener(nullptr);
   participant_->delete_contained_entities();
-  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  if (fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    spdlog::error("DDS participant '{}' could not be deleted", name_);
+  }
 }
 
 fdds::Topic* Participant::GetTopic(const std::string& topic_name, const fdds::TypeSupport& type) {

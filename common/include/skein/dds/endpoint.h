@@ -35,7 +35,10 @@ class Writer {
         t, qos, &listener_, eprosima::fastdds::dds::StatusMask::publication_matched());
     if (writer_ == nullptr) throw std::runtime_error("cannot create DDS writer on " + topic);
   }
-  ~Writer() { participant_.publisher()->delete_datawriter(writer_); }
+  ~Writer() {
+    writer_->set_listener(nullptr);  // no status callback into a listener being destroyed
+    participant_.publisher()->delete_datawriter(writer_);
+  }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
@@ -119,6 +122,7 @@ class Reader {
     if (reader_ == nullptr) throw std::runtime_error("cannot create DDS reader on " + topic);
   }
   ~Reader() {
+    reader_->set_listener(nullptr);  // no status callback into a listener being destroyed
     participant_.subscriber()->delete_datareader(reader_);
     if (filtered_ != nullptr) participant_.get()->delete_contentfilteredtopic(filtered_);
   }
