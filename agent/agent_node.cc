@@ -89,11 +89,7 @@ class AgentNode::Impl {
       deadline =
           std::min(deadline, mission_.start_time_ns - cli::NowRealtimeNs() + cli::NowMonotonicNs());
     }
-    while (state_out_.matched() < want && !cli::StopRequested() &&
-           cli::NowMonotonicNs() < deadline) {
-      cli::SleepForSeconds(0.01);
-    }
-    if (state_out_.matched() < want) {
+    if (!cli::PollUntil([&] { return state_out_.matched() >= want; }, deadline)) {
       spdlog::warn("{} of {} state readers matched before the first state", state_out_.matched(),
                    want);
     }

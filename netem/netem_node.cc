@@ -293,10 +293,8 @@ class NetemNode::Impl {
     // Before step 0 is drawn: the agents' sample readers and the recorder's link reader, at most
     // until the mission starts.
     const int n = network_.spec.num_agents;
-    while (!cli::StopRequested() && cli::NowRealtimeNs() < mission_.start_time_ns &&
-           (sample_out_.matched() < n || status_out_.matched() < 1)) {
-      cli::SleepForSeconds(0.01);
-    }
+    cli::PollUntil([&] { return sample_out_.matched() >= n && status_out_.matched() >= 1; },
+                   cli::NowMonotonicNs() + (mission_.start_time_ns - cli::NowRealtimeNs()));
     const std::int64_t period = cli::SecondsToNs(network_.spec.sigma_s);
     const std::int64_t end_rt =
         mission_.start_time_ns + (mission_.num_steps + network_.spec.tau_m() + 4) * period;
@@ -431,11 +429,8 @@ int PublishChange(const SetOptions& options, const cli::DdsOptions& dds_options)
   dds::Participant participant(dds.settings, "skein_netem_ctl");
   ConfigWriter out(participant, dds::kNetemConfigTopic,
                    dds::MakeWriterQos(dds.settings, dds::TopicKind::kNetemConfig, {}));
-  const std::int64_t deadline = cli::NowMonotonicNs() + cli::SecondsToNs(options.match_timeout_s);
-  while (out.matched() == 0 && cli::NowMonotonicNs() < deadline && !cli::StopRequested()) {
-    cli::SleepForSeconds(0.05);
-  }
-  if (out.matched() == 0) {
+  if (!cli::PollUntil([&] { return out.matched() > 0; },
+                      cli::NowMonotonicNs() + cli::SecondsToNs(options.match_timeout_s))) {
     spdlog::error("no running netem found on DDS domain {}", dds.settings.domain_id);
     return cli::kExitFailure;
   }

@@ -167,12 +167,7 @@ void AddHopBenchOptions(CLI::App& app, HopBenchOptions* o) {
 // Waits until `ready()` or `timeout_s` passes (or a stop is requested). @returns ready().
 template <class F>
 bool WaitUntil(double timeout_s, F ready) {
-  const std::int64_t deadline = cli::NowMonotonicNs() + cli::SecondsToNs(timeout_s);
-  while (!ready()) {
-    if (cli::StopRequested() || cli::NowMonotonicNs() >= deadline) return false;
-    cli::SleepForSeconds(0.01);
-  }
-  return true;
+  return cli::PollUntil(ready, cli::NowMonotonicNs() + cli::SecondsToNs(timeout_s));
 }
 
 const char* TransportName(config::DdsSettings::Transport t) {

@@ -1,5 +1,6 @@
 #include "skein/cli/clock.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <ctime>
 
@@ -27,6 +28,14 @@ void SleepUntilMonotonic(std::int64_t deadline_ns) {
     const int rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
     if (rc != EINTR) return;
   }
+}
+
+bool PollUntil(const std::function<bool()>& ready, std::int64_t deadline_ns, double poll_s) {
+  while (!ready()) {
+    if (StopRequested() || NowMonotonicNs() >= deadline_ns) return ready();
+    SleepUntilMonotonic(std::min(deadline_ns, NowMonotonicNs() + SecondsToNs(poll_s)));
+  }
+  return true;
 }
 
 }  // namespace skein::cli

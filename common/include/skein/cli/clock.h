@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 
 namespace skein::cli {
 
@@ -30,5 +31,9 @@ void SleepUntilMonotonic(std::int64_t deadline_ns);
 inline void SleepForSeconds(double seconds) {
   SleepUntilMonotonic(NowMonotonicNs() + SecondsToNs(seconds));
 }
+
+/// Polls `ready` every `poll_s` until it holds, CLOCK_MONOTONIC reaches `deadline_ns`, or a stop is
+/// requested. @returns ready() at the end.
+bool PollUntil(const std::function<bool()>& ready, std::int64_t deadline_ns, double poll_s = 0.01);
 
 }  // namespace skein::cli
