@@ -43,6 +43,10 @@ add_library(skein_core
   common/src/core/network_process.cc
   common/src/core/formation.cc
   common/src/core/trajectory.cc
+  common/src/core/motion_profile.cc
+  common/src/core/assignment.cc
+  common/src/core/deployment_plan.cc
+  common/src/core/flight_plan_check.cc
   common/src/core/reference.cc
   common/src/core/history.cc
   common/src/core/simulator.cc
@@ -160,7 +164,12 @@ set(SKEIN_TEST_SOURCES
   tests/core/paper_reproduction_test.cc
   tests/core/agent_controller_test.cc
   tests/core/sample_check_test.cc
+  tests/core/assignment_test.cc
+  tests/core/motion_profile_test.cc
+  tests/core/deployment_plan_test.cc
+  tests/core/flight_plan_check_test.cc
   tests/config/load_test.cc
+  tests/config/deployment_plan_load_test.cc
   tests/config/qos_test.cc
 )
 # skein_gtest(<name> LIBS <libraries...> SOURCES <files...>): a GoogleTest binary, each test a ctest.
@@ -200,9 +209,15 @@ endif()
 # CLI smoke tests: the shipped scenarios run through the real binaries.
 add_test(NAME cli.sim_paper_json COMMAND skein-sim --config ${CMAKE_SOURCE_DIR}/config/paper_switching_tau2.yaml --json)
 add_test(NAME cli.analyze_paper_json COMMAND skein-analyze --config ${CMAKE_SOURCE_DIR}/config/paper_switching_tau2.yaml --json --lyapunov-steps 2000 --lyapunov-runs 8 --algorithm1-runs 20)
+# The planned case 2 (sub-formations) ends on its targets: after arrival the final RMS error is the
+# distance to them (measured 1.2e-8 m; the regex accepts 1e-7 and below).
+add_test(NAME cli.sim_deploy_case2_groups COMMAND skein-sim --config
+  ${CMAKE_SOURCE_DIR}/config/deploy_case2_groups.yaml --json)
+set_tests_properties(cli.sim_deploy_case2_groups PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"final_rms_error_m\":[0-9.]+e-(0[7-9]|[1-9][0-9])")
 add_test(NAME cli.sim_bad_config COMMAND skein-sim --config ${CMAKE_SOURCE_DIR}/tests/data/bad_sigma.yaml)
 set_tests_properties(cli.sim_bad_config PROPERTIES WILL_FAIL TRUE)
-foreach(bin skein-agent skein-netem skein-ground skein-sim skein-analyze skein-inject)
+foreach(bin skein-agent skein-netem skein-ground skein-sim skein-analyze skein-inject skein-crtp)
   add_test(NAME cli.help.${bin} COMMAND ${bin} --help)
 endforeach()
 add_test(NAME cli.help.skein-ground-export COMMAND skein-ground export --help)
@@ -222,12 +237,22 @@ if(SKEIN_PY_MODULES_MISSING)
 endif()
 add_test(NAME launcher.unit COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
   ${CMAKE_SOURCE_DIR}/tests/launcher)
-foreach(t lockstep_bitexact realtime bad_samples stale_and_dead config_errors)
+foreach(t lockstep_bitexact realtime bad_samples stale_and_dead config_errors uplink)
   add_test(NAME dds.${t} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
     ${CMAKE_SOURCE_DIR}/tests/dds/test_${t}.py)
   set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 600 RUN_SERIAL TRUE
     ENVIRONMENT "SKEIN_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endforeach()
+# Real-time Crazyflie flights (about 4 minutes of wall time, however fast the build): the C++ they
+# run is covered under the sanitizers by skein_uplink_tests, so the asan preset leaves them out.
+set_tests_properties(dds.uplink PROPERTIES LABELS "dds;flight")
+
+# --- Crazyflie uplink: CRTP codec (pure), links (radio/udp/sim), the simulated Crazyflie, and the
+# ground station's uplink. One fragment per area, so each stays readable.
+include(cmake/crtp.cmake)
+include(cmake/crtp_link.cmake)
+include(cmake/cfsim.cmake)
+include(cmake/uplink.cmake)
 
 # --- Topology generators across implementations ------------------------------------------------
 # The edges the scenario loader generates (skein-print-edges) must equal, in order, those of the
@@ -303,7 +328,7 @@ install(TARGETS skein_core skein_config EXPORT skeinTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY common/include/skein/core common/include/skein/config
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/skein)
-install(TARGETS skein-agent skein-netem skein-ground skein-sim skein-analyze
+install(TARGETS skein-agent skein-netem skein-ground skein-sim skein-analyze skein-crtp skein-cfsim
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT skeinTargets NAMESPACE skein:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/skein)
 configure_package_config_file(cmake/skeinConfig.cmake.in ${CMAKE_BINARY_DIR}/skeinConfig.cmake

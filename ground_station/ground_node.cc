@@ -2,6 +2,8 @@
 
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -10,11 +12,13 @@
 #include "ground_station/recorder.h"
 #include "ground_station/recording_session.h"
 #include "ground_station/swarm_wait.h"
+#include "ground_station/uplink_run.h"
 #include "skein/cli/clock.h"
 #include "skein/cli/log.h"
 #include "skein/cli/run_output.h"
 #include "skein/cli/stop.h"
 #include "skein/config/load.h"
+#include "skein/core/deployment_plan.h"
 #include "skein/dds/convert.h"
 #include "skein/dds/participant.h"
 #include "skein/dds/topics.h"
@@ -121,12 +125,35 @@ int RunGround(const GroundOptions& o) {
   const RunSettings run = ResolveRunSettings(o, spec);
   const cli::LoadedDds qos = cli::LoadDds(o.dds);
 
+  // Crazyflies: the plan is checked and the fleet connected before anything is recorded or sent.
+  std::unique_ptr<UplinkRun> uplink;
+  if (!o.crazyflies_path.empty()) {
+    if (!run.realtime) {
+      throw cli::UsageError("--crazyflies flies in real time: add --mode realtime");
+    }
+    try {
+      uplink = std::make_unique<UplinkRun>(
+          o.crazyflies_path, o.uplink == "upload" ? UplinkMode::kUpload : UplinkMode::kStream,
+          o.fit_error_m, spec);
+    } catch (const PlanRefused& e) {
+      spdlog::error("{}", e.what());
+      return cli::kExitUsage;
+    }
+  }
+
   const std::time_t started = std::time(nullptr);
   const std::string db_path = o.db_path.empty() ? DefaultDbPath(spec.name, started) : o.db_path;
   Recorder rec(db_path, Recorder::OpenMode::kCreate);
   WriteMeta(o, spec, qos.source, started, &rec);
   rec.RecordEvent(cli::NowRealtimeNs(), "start",
                   std::string("skein-ground ") + std::string(cli::ModeName(o.mode)));
+  if (spec.deployment_plan) {
+    // The targets O_i and their assignment, as the loader planned them for the mission.
+    const std::string plan =
+        core::PlanDeployment(*spec.deployment_plan, spec.num_agents, spec.sigma_s).Describe();
+    spdlog::info("deployment plan:\n{}", plan);
+    rec.RecordEvent(cli::NowRealtimeNs(), "deployment_plan", plan);
+  }
   rec.Commit();
 
   cli::InstallStopHandlers();
@@ -145,6 +172,15 @@ int RunGround(const GroundOptions& o) {
         return MatchCounts{mission_out.matched(), states_in.matched(), links_in.matched()};
       },
       run.match_timeout_s);
+
+  if (uplink) {
+    rec.RecordEvent(cli::NowRealtimeNs(), "uplink", "take-off (" + o.uplink + ")");
+    rec.Commit();
+    if (!uplink->TakeOffAndPosition()) {
+      rec.RecordEvent(cli::NowRealtimeNs(), "uplink", "landed before the mission");
+      rec.Commit();
+    }
+  }
 
   // The revision increases from run to run (seconds since the epoch), so agents that kept an
   // older mission recognise this one as newer. The mission is durable: late agents get it too.
@@ -167,7 +203,21 @@ int RunGround(const GroundOptions& o) {
 
   LiveView live(spec, run.step_timeout_s, cli::NowMonotonicS());
   RecordingSession session(spec, &rec, &live);
+  if (uplink) {
+    session.set_state_observer([&](const dds::StateReport& s) { uplink->OnState(s); });
+    uplink->Start(start_time_ns);
+  }
   const End end = Receive(run.timeout_s, &session, &live, &rec, &states_in, &links_in);
+  std::optional<UplinkReport> uplink_report;
+  if (uplink) {
+    uplink_report = uplink->Finish();
+    rec.RecordEvent(
+        cli::NowRealtimeNs(), "uplink",
+        std::string("landed: ") + LandReasonName(uplink_report->landing.reason) +
+            (uplink_report->landing.message.empty() ? ""
+                                                    : " (" + uplink_report->landing.message + ")"));
+    rec.Commit();
+  }
 
   const std::int64_t now_ns = cli::NowRealtimeNs();
   const auto unfinished = live.unfinished_agents();
@@ -180,14 +230,22 @@ int RunGround(const GroundOptions& o) {
   rec.Commit();
   spdlog::info("{}", live.StatusLine());
   if (!o.stats_json.empty()) {
-    cli::WriteJsonFile(o.stats_json, {{"summary", cli::SummaryToJson(summary)},
-                                      {"verdicts", cli::VerdictsToJson(live.counters())},
-                                      {"rejected", live.counters().rejected()},
-                                      {"missing_agent_steps", live.drops()},
-                                      {"lost_agents", Ids(lost)},
-                                      {"unfinished_agents", Ids(unfinished)},
-                                      {"end", EndName(end)},
-                                      {"recording", db_path}});
+    nlohmann::json stats = {{"summary", cli::SummaryToJson(summary)},
+                            {"verdicts", cli::VerdictsToJson(live.counters())},
+                            {"rejected", live.counters().rejected()},
+                            {"missing_agent_steps", live.drops()},
+                            {"lost_agents", Ids(lost)},
+                            {"unfinished_agents", Ids(unfinished)},
+                            {"end", EndName(end)},
+                            {"recording", db_path}};
+    if (uplink_report) stats["uplink"] = UplinkRun::ReportToJson(*uplink_report);
+    cli::WriteJsonFile(o.stats_json, stats);
+  }
+  if (uplink_report) {
+    for (const UavReport& u : uplink_report->uavs) {
+      spdlog::info("UAV {} ({}): {} setpoints, tracking RMS {:.3f} m, max {:.3f} m{}", u.agent_id,
+                   u.name, u.setpoints, u.tracking_rms_m, u.tracking_max_m, u.lost ? ", LOST" : "");
+    }
   }
   if (end == End::kInterrupted) {
     spdlog::warn("interrupted; not finished: {}; recording kept in {}", JoinAgents(unfinished),

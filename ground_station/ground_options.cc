@@ -37,6 +37,19 @@ void AddGroundOptions(CLI::App& app, GroundOptions* o) {
       ->check(cli::NonNegative());
   app.add_flag("--json", o->json, "print the summary as JSON on stdout");
   cli::AddStatsJsonOption(app, &o->stats_json);
+  app.add_option("--crazyflies", o->crazyflies_path,
+                 "fleet file (crazyswarm2-style crazyflies.yaml): fly these Crazyflies with the "
+                 "swarm (realtime only)")
+      ->type_name("FILE")
+      ->check(CLI::ExistingFile);
+  app.add_option("--uplink", o->uplink,
+                 "stream: position setpoints from the agents' live states; upload: each UAV's "
+                 "planned flight as poly4d pieces, started together by broadcast")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"stream", "upload"}));
+  app.add_option("--fit-error", o->fit_error_m, "upload: maximum poly4d fit error [m]")
+      ->capture_default_str()
+      ->check(cli::Positive());
 }
 
 CLI::App* AddExportCommand(CLI::App& app, ExportOptions* o) {

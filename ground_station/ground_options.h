@@ -26,6 +26,9 @@ struct GroundOptions {
   std::optional<double> timeout_s;    ///< give up; default: realtime flight + 30 s, lockstep none
   bool json = false;                  ///< print the summary as JSON on stdout
   std::string stats_json;
+  std::string crazyflies_path;    ///< fleet file: fly Crazyflies (realtime); empty: none
+  std::string uplink = "stream";  ///< stream | upload
+  double fit_error_m = 0.01;      ///< upload: poly4d fit bound
 };
 
 /// Realtime default timeout: start delay + mission duration + this margin [s].

@@ -46,6 +46,12 @@ def parse_args(argv=None):
                     help="realtime: stagger the agents' ticks over half a period (skein-agent --tick-phase spread)")
     ap.add_argument("--rt-priority", type=int, default=0,
                     help="realtime: SCHED_FIFO priority for the agents' and netem's loops (needs CAP_SYS_NICE)")
+    ap.add_argument("--crazyflies", help="fleet file (crazyswarm2-style crazyflies.yaml): the ground station "
+                    "flies these Crazyflies with the swarm (realtime)")
+    ap.add_argument("--uplink", choices=["stream", "upload"], default="stream",
+                    help="stream setpoints from the agents' live states, or upload each UAV's planned flight")
+    ap.add_argument("--cfsim", action="store_true",
+                    help="serve the fleet's udp:// robots with skein-cfsim (simulated Crazyflies)")
     ap.add_argument("--extra-agent-args", default="", help="extra arguments for every agent (shell-quoted)")
     return ap.parse_args(argv)
 
@@ -54,7 +60,8 @@ def options_from(args):
     return SwarmOptions(
         config=args.config, build=os.path.abspath(args.build), qos=args.qos, mode=args.mode, no_netem=args.no_netem,
         domain=args.domain, out=args.out, steps=args.steps, timeout_s=args.timeout, spread_ticks=args.spread_ticks,
-        rt_priority=args.rt_priority, extra_agent_args=shlex.split(args.extra_agent_args))
+        rt_priority=args.rt_priority, extra_agent_args=shlex.split(args.extra_agent_args),
+        crazyflies=args.crazyflies, uplink=args.uplink, cfsim=args.cfsim)
 
 
 def kill_hooks(args):

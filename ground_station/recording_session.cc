@@ -51,6 +51,7 @@ void RecordingSession::OnState(std::string_view writer, const dds::StateReport& 
   sample.received_ns = received_ns != 0 ? received_ns : now_ns;
   rec_->RecordState(sample, spec_.sigma_s);
   live_->AddState(s.agent_id, s.step, s.state, (s.flags & dds::kStateFinished) != 0, now_s);
+  if (observer_) observer_(s);
   if (!seen_[static_cast<std::size_t>(s.agent_id - 1)]) {
     seen_[static_cast<std::size_t>(s.agent_id - 1)] = true;
     rec_->RecordEvent(

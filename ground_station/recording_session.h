@@ -5,7 +5,9 @@
 /// loop that receives them until the mission is over, the timeout passes or a stop is requested.
 
 #include <cstdint>
+#include <functional>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "ground_station/live_view.h"
@@ -32,6 +34,10 @@ class RecordingSession {
   void OnState(std::string_view writer, const dds::StateReport& s, std::int64_t received_ns,
                double now_s);
   void OnLinks(std::string_view writer, const dds::LinkStatusReport& r, double now_s);
+  /// Called with every accepted state (the uplink's setpoint source), on the receiving thread.
+  void set_state_observer(std::function<void(const dds::StateReport&)> observer) {
+    observer_ = std::move(observer);
+  }
 
  private:
   void LogRejection(core::SampleVerdict v, std::int64_t now_ns, const std::string& what);
@@ -40,6 +46,7 @@ class RecordingSession {
   Recorder* rec_;
   LiveView* live_;
   std::vector<bool> seen_;
+  std::function<void(const dds::StateReport&)> observer_;
 };
 
 enum class End { kFinished, kTimeout, kInterrupted };

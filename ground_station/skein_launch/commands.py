@@ -10,6 +10,7 @@ BINARIES = {
     "sim": "skein-sim",
     "analyze": "skein-analyze",
     "inject": "skein-inject",
+    "cfsim": "skein-cfsim",
 }
 MATCH_TIMEOUT_S = 60.0  # how long skein-ground waits for the swarm's readers before publishing
 
@@ -50,12 +51,22 @@ def agent_argv(build, shared, agent_id, mode, stats_json, no_netem=False, spread
 
 
 def ground_argv(build, shared, mode, db, stats_json, expect_readers, timeout_s, steps=None,
-                match_timeout_s=MATCH_TIMEOUT_S):
-    """skein-ground with --json: its stdout is the summary JSON."""
+                match_timeout_s=MATCH_TIMEOUT_S, crazyflies=None, uplink="stream"):
+    """skein-ground with --json: its stdout is the summary JSON. With `crazyflies` (a fleet file) it
+    flies them too (--uplink stream or upload)."""
     argv = [binary(build, "ground"), *shared, "--mode", mode, "--db", db, "--json", "--stats-json", stats_json,
             "--timeout", f"{timeout_s:g}", "--expect-readers", str(expect_readers),
             "--match-timeout", f"{match_timeout_s:g}"]
+    if crazyflies is not None:
+        argv += ["--crazyflies", crazyflies, "--uplink", uplink]
     return argv + (["--steps", str(steps)] if steps is not None else [])
+
+
+def cfsim_argv(build, fleet, stats_json):
+    """skein-cfsim serving a SimulatedFleet (skein_launch.fleet)."""
+    positions = ";".join(",".join(f"{v:g}" for v in p) for p in fleet.positions)
+    return [binary(build, "cfsim"), "--count", str(fleet.count), "--base-port", str(fleet.base_port),
+            "--host", fleet.host, "--initial-positions", positions, "--stats-json", stats_json]
 
 
 def export_argv(build, db, out_dir):

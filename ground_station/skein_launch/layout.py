@@ -14,6 +14,7 @@ class RunLayout:
         self.summary = os.path.join(self.out, "summary.json")
         self.netem_stats = os.path.join(self.out, "netem_stats.json")
         self.ground_stats = os.path.join(self.out, "ground_stats.json")
+        self.cfsim_stats = os.path.join(self.out, "cfsim_stats.json")
         self.csv = os.path.join(self.out, "csv")
         self.plots = os.path.join(self.out, "plots")
 

@@ -9,7 +9,7 @@ import sys
 import time
 from typing import Callable, Dict, Optional, Sequence
 
-from . import commands, recording, tools
+from . import commands, fleet, recording, tools
 from .layout import RunLayout
 from .scenario import Scenario, load_scenario
 from .supervisor import DEFAULT_GRACE_S, ChildEnd, Interrupted, Supervisor, format_summary
@@ -17,7 +17,7 @@ from .supervisor import DEFAULT_GRACE_S, ChildEnd, Interrupted, Supervisor, form
 REPO_DIR = os.path.abspath(os.path.join(os.path.dirname(__file__), os.pardir, os.pardir))
 DEFAULT_BUILD = os.path.join(REPO_DIR, "build")
 MODES = ("lockstep", "realtime")
-NETEM, GROUND = "netem", "ground"
+NETEM, GROUND, CFSIM = "netem", "ground", "cfsim"
 POLL_S = 0.1
 LINGER_S = 10.0          # after the ground station ends: the others may finish on their own
 WATCHDOG_MARGIN_S = 30.0  # beyond the ground station's own --timeout and --match-timeout
@@ -59,12 +59,19 @@ class SwarmOptions:
     grace_s: float = DEFAULT_GRACE_S
     match_timeout_s: float = commands.MATCH_TIMEOUT_S
     clean_shm: bool = True
+    crazyflies: Optional[str] = None    # fleet file: skein-ground flies these Crazyflies (realtime)
+    uplink: str = "stream"              # stream | upload
+    cfsim: bool = False                 # serve the fleet's udp:// robots with skein-cfsim
 
     def check(self):
         if self.mode not in MODES:
             raise commands.LaunchError(f"mode must be one of {', '.join(MODES)}, not {self.mode!r}")
         if self.steps is not None and self.steps < 1:
             raise commands.LaunchError(f"steps must be >= 1, not {self.steps}")
+        if self.crazyflies is not None and self.mode != "realtime":
+            raise commands.LaunchError("Crazyflies fly in real time: use mode realtime")
+        if self.cfsim and self.crazyflies is None:
+            raise commands.LaunchError("cfsim serves the fleet of a crazyflies file: give one")
 
 
 @dataclasses.dataclass
@@ -148,6 +155,7 @@ class SwarmResult:
     netem_stats: Optional[dict]
     ground_stats: Optional[dict]
     agent_stats: Dict[int, Optional[dict]]
+    cfsim_stats: Optional[dict] = None
     timed_out: bool = False
     aborted: bool = False               # netem died, so the run was stopped early
     interrupted_by: Optional[int] = None  # the stop signal the launcher got
@@ -200,10 +208,14 @@ def swarm_commands(options, scenario, layout):
         out[agent_name(i)] = (commands.agent_argv(
             options.build, shared, i, options.mode, layout.agent_stats(i), no_netem=options.no_netem,
             spread_ticks=options.spread_ticks and realtime, rt_priority=rt, extra=options.extra_agent_args), None)
+    crazyflies = os.path.abspath(options.crazyflies) if options.crazyflies else None
+    if options.cfsim:
+        out[CFSIM] = (commands.cfsim_argv(options.build, fleet.load_simulated_fleet(crazyflies),
+                                          layout.cfsim_stats), None)
     out[GROUND] = (commands.ground_argv(
         options.build, shared, options.mode, layout.db, layout.ground_stats,
         expect_readers=n if options.no_netem else n + 1, timeout_s=options.timeout_s, steps=options.steps,
-        match_timeout_s=options.match_timeout_s), layout.summary)
+        match_timeout_s=options.match_timeout_s, crazyflies=crazyflies, uplink=options.uplink), layout.summary)
     return out
 
 
@@ -290,4 +302,5 @@ def _result(run, interrupted_by):
         scenario=run.scenario, layout=layout, ends=run.supervisor.ends(), summary=_read_json(layout.summary),
         netem_stats=_read_json(layout.netem_stats), ground_stats=_read_json(layout.ground_stats),
         agent_stats={i: _read_json(layout.agent_stats(i)) for i in range(1, run.scenario.num_agents + 1)},
+        cfsim_stats=_read_json(layout.cfsim_stats),
         timed_out=run.timed_out, aborted=run.aborted, interrupted_by=interrupted_by)

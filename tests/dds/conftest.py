@@ -16,13 +16,18 @@ DOMAINS = {
     "test_stale_and_dead::test_samples_older_than_t_m_are_dropped_and_counted": 74,
     "test_stale_and_dead::test_the_survivors_of_a_killed_agent_converge": 75,
     "test_lockstep_bitexact::test_equals_skein_sim[ring_16]": 77,
+    "test_uplink::test_deployment_lands_the_drones_at_the_scaled_targets[case1]": 78,
+    "test_uplink::test_deployment_lands_the_drones_at_the_scaled_targets[case2]": 79,
+    "test_uplink::test_the_circle_is_streamed_and_tracked": 80,
+    "test_uplink::test_an_uploaded_trajectory_is_flown": 81,
+    "test_uplink::test_a_plan_outside_the_geofence_is_refused_before_anything_is_sent": 82,
 }
 
 
 @pytest.fixture(scope="session")
 def build_dir():
     build = os.path.abspath(os.environ.get("SKEIN_BUILD_DIR", repo_path("build")))
-    for role in ("agent", "netem", "ground", "sim", "inject"):
+    for role in ("agent", "netem", "ground", "sim", "inject", "cfsim"):
         try:
             commands.binary(build, role)
         except commands.LaunchError as e:

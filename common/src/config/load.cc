@@ -14,6 +14,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "skein/core/deployment_plan.h"
 #include "skein/core/topology_generator.h"
 #include "yaml_reader.h"
 
@@ -72,8 +73,8 @@ class Parser : private internal::Reader {
       Fail(top, "the document must be a map of scenario keys, found " + Describe(root));
     }
     CheckKeys(top, {"name", "num_agents", "sigma", "gains", "edges", "topology", "link_model",
-                    "delays", "formation", "deployment", "delay_compensated", "initial", "seed",
-                    "steps", "divergence_threshold"});
+                    "delays", "formation", "deployment", "deployment_plan", "delay_compensated",
+                    "initial", "seed", "steps", "divergence_threshold"});
     core::SwarmSpec spec;
     if (auto item = Find(top, "name")) spec.name = String(*item);
     {
@@ -96,6 +97,8 @@ class Parser : private internal::Reader {
     if (auto item = Find(top, "divergence_threshold")) {
       spec.divergence_threshold_m = Positive(*item);
     }
+    // Last: the plan may take its start positions from `initial`.
+    if (auto item = Find(top, "deployment_plan")) ParseDeploymentPlan(*item, top, spec);
     return spec;
   }
 
@@ -379,6 +382,142 @@ class Parser : private internal::Reader {
         }
       }
       spec.deployment.push_back(t);
+    }
+  }
+
+  /// `deployment_plan:` (config/README.md): parsed into a core::DeploymentPlanSpec, planned by
+  /// core::PlanDeployment, and written into spec.deployment and spec.formation.
+  void ParseDeploymentPlan(const Item& map, const Item& top, core::SwarmSpec& spec) const {
+    using Case = core::DeploymentPlanSpec::Case;
+    for (const char* other : {"deployment", "formation"}) {
+      if (auto item = Find(top, other)) {
+        Fail(*item, std::string("give either '") + other +
+                        "' or 'deployment_plan', not both (the plan sets the trajectories and "
+                        "the formation)");
+      }
+    }
+    ExpectMap(map);
+    core::DeploymentPlanSpec plan;
+    const Item kase = Require(map, "case");
+    plan.kind = Enum<Case>(
+        kase, {{"independent", Case::kIndependent}, {"sub_formations", Case::kSubFormations}},
+        "case");
+    const int n = spec.num_agents;
+    if (plan.kind == Case::kIndependent) {
+      CheckKeys(map, {"case", "starts", "targets", "assign", "speed", "duration", "profile"},
+                "for case 'independent'");
+    } else {
+      CheckKeys(map, {"case", "starts", "groups", "speed", "duration", "profile"},
+                "for case 'sub_formations'");
+    }
+    const std::optional<Item> starts = Find(map, "starts");
+    if (starts) {
+      plan.starts = Vectors(*starts, n);
+    } else if (spec.initial.kind == core::InitialStateSpec::Kind::kExplicit) {
+      plan.starts = spec.initial.positions;
+    }
+    if (auto item = Find(map, "profile")) ParseMotionProfile(*item, plan.profile);
+    const std::optional<Item> speed = Find(map, "speed");
+    const std::optional<Item> duration = Find(map, "duration");
+    if (speed && duration) Fail(*duration, "give either 'speed' or 'duration', not both");
+    if (speed) {
+      plan.speed_mps = Positive(*speed);
+      if (plan.profile.kind != core::MotionProfileKind::kConstantVelocity) {
+        Fail(*speed,
+             "'speed' applies to profile kind 'constant_velocity' only; a smooth profile takes "
+             "a 'duration' or its limits v_max and a_max");
+      }
+    }
+    if (duration) plan.duration_s = Positive(*duration);
+
+    if (plan.kind == Case::kIndependent) {
+      plan.targets = Vectors(Require(map, "targets"), n);
+      const std::optional<Item> assign = Find(map, "assign");
+      if (assign) plan.assign = Bool(*assign);
+      if (plan.assign && plan.starts.empty()) {
+        Fail(assign ? *assign : map,
+             "assigning targets needs the UAVs' start positions: give deployment_plan.starts, or "
+             "initial: {kind: explicit, positions: ...}, or 'assign: false' for targets in id "
+             "order");
+      }
+    } else {
+      ParseGroups(Require(map, "groups"), n, plan);
+    }
+
+    // What is left spans keys (a duration too short for the limits, a missing timing); the
+    // planner's message names the UAV or group.
+    core::DeploymentPlan result;
+    try {
+      result = core::PlanDeployment(plan, n, spec.sigma_s);
+    } catch (const std::invalid_argument& e) {
+      const Item& where = speed ? *speed : duration ? *duration : map;
+      Fail(where, e.what());
+    }
+    core::ApplyDeploymentPlan(result, &spec);
+    spec.deployment_plan = std::move(plan);
+  }
+
+  void ParseMotionProfile(const Item& map, core::MotionProfileSpec& profile) const {
+    using K = core::MotionProfileKind;
+    const std::string kind =
+        Kind(map, {"constant_velocity", "min_jerk", "trapezoid"}, "constant_velocity");
+    const std::string context = "for profile kind '" + kind + "'";
+    if (kind == "constant_velocity") {
+      profile.kind = K::kConstantVelocity;
+      // A constant velocity starts with a velocity step: no acceleration limit can hold.
+      CheckKeys(map, {"kind", "v_max"},
+                context +
+                    "; it starts with a velocity step, so a_max cannot hold: use min_jerk "
+                    "or trapezoid");
+    } else {
+      profile.kind = kind == "min_jerk" ? K::kMinJerk : K::kTrapezoid;
+      CheckKeys(map, {"kind", "v_max", "a_max"}, context);
+    }
+    if (auto item = Find(map, "v_max")) profile.v_max_mps = Positive(*item);
+    if (auto item = Find(map, "a_max")) profile.a_max_mps2 = Positive(*item);
+    if (profile.kind == K::kTrapezoid && !(profile.a_max_mps2 > 0.0)) {
+      Fail(map.mark, Join(map.path, "a_max"), "required key 'a_max' is missing (" + context + ")");
+    }
+  }
+
+  void ParseGroups(const Item& seq, int num_agents, core::DeploymentPlanSpec& plan) const {
+    std::vector<std::string> group_of(static_cast<std::size_t>(num_agents));
+    for (const Item& entry : Elements(seq, "{uavs, area[, offsets, start]} maps")) {
+      CheckKeys(entry, {"uavs", "area", "offsets", "start"});
+      core::DeploymentGroup group;
+      const Item uavs = Require(entry, "uavs");
+      const std::vector<Item> ids = Elements(uavs, "agent ids");
+      if (ids.empty()) Fail(uavs, "a group needs at least one UAV");
+      for (const Item& id : ids) {
+        const int a = AgentId(id, num_agents);
+        std::string& slot = group_of[static_cast<std::size_t>(a)];
+        if (!slot.empty()) {
+          Fail(id, "UAV " + std::to_string(a + 1) + " is already in " + slot +
+                       " (a UAV belongs to exactly one group)");
+        }
+        slot = entry.path;
+        group.agents.push_back(a);
+      }
+      group.area = Vector3(Require(entry, "area"));
+      if (auto offsets = Find(entry, "offsets")) {
+        const std::vector<Item> items = Elements(*offsets, "[x, y, z] vectors");
+        if (items.size() != ids.size()) {
+          Fail(*offsets, "expected " + std::to_string(ids.size()) + " offsets (one per UAV in " +
+                             "uavs), found " + std::to_string(items.size()));
+        }
+        for (const Item& item : items) group.offsets.push_back(Vector3(item));
+      } else {
+        group.offsets.assign(ids.size(), Vec3{0, 0, 0});
+      }
+      if (auto start = Find(entry, "start")) group.start = Vector3(*start);
+      plan.groups.push_back(std::move(group));
+    }
+    for (std::size_t i = 0; i < group_of.size(); ++i) {
+      if (group_of[i].empty()) {
+        Fail(seq, "UAV " + std::to_string(i + 1) +
+                      " is in no group (every UAV belongs to exactly one; a UAV that flies alone "
+                      "is a group of one)");
+      }
     }
   }
 

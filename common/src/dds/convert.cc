@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "skein/core/trajectory.h"
 
 namespace skein::dds {
 
@@ -169,6 +173,30 @@ core::FormationSpec::Kind FromMsg(msg::FormationKind k) {
   throw std::invalid_argument("mission: unknown formation kind");
 }
 
+msg::TrajectoryProfile ToMsg(core::MotionProfileKind k) {
+  switch (k) {
+    case core::MotionProfileKind::kConstantVelocity:
+      return msg::TRAJECTORY_CONSTANT_VELOCITY;
+    case core::MotionProfileKind::kMinJerk:
+      return msg::TRAJECTORY_MIN_JERK;
+    case core::MotionProfileKind::kTrapezoid:
+      return msg::TRAJECTORY_TRAPEZOID;
+  }
+  return msg::TRAJECTORY_CONSTANT_VELOCITY;
+}
+
+core::MotionProfileKind FromMsg(msg::TrajectoryProfile k) {
+  switch (k) {
+    case msg::TRAJECTORY_CONSTANT_VELOCITY:
+      return core::MotionProfileKind::kConstantVelocity;
+    case msg::TRAJECTORY_MIN_JERK:
+      return core::MotionProfileKind::kMinJerk;
+    case msg::TRAJECTORY_TRAPEZOID:
+      return core::MotionProfileKind::kTrapezoid;
+  }
+  throw std::invalid_argument("mission: unknown trajectory profile");
+}
+
 }  // namespace
 
 msg::Mission MakeMission(const core::SwarmSpec& spec, std::uint32_t revision,
@@ -187,6 +215,9 @@ msg::Mission MakeMission(const core::SwarmSpec& spec, std::uint32_t revision,
     mt.start(ToMsg(t.start));
     mt.target(ToMsg(t.target));
     mt.velocity(ToMsg(t.velocity));
+    mt.profile(ToMsg(t.profile));
+    mt.duration_steps(t.duration_steps);
+    mt.accel_mps2(t.accel_mps2);
     m.trajectories().push_back(mt);
   }
   m.delay_compensated(spec.delay_compensated);
@@ -212,6 +243,22 @@ MissionInfo ApplyMission(const msg::Mission& m, core::SwarmSpec* spec) {
   if (m.period_steps() < 2 || m.num_steps() < 1) {
     throw std::invalid_argument("mission: period_steps must be >= 2 and num_steps >= 1");
   }
+  std::vector<core::TrajectorySpec> deployment;
+  for (const auto& t : m.trajectories()) {
+    core::TrajectorySpec h;
+    h.start = FromMsg(t.start());
+    h.target = FromMsg(t.target());
+    h.velocity = FromMsg(t.velocity());
+    h.profile = FromMsg(t.profile());
+    h.duration_steps = t.duration_steps();
+    h.accel_mps2 = t.accel_mps2();
+    deployment.push_back(h);
+  }
+  // A smooth trajectory the agent could not fly (no duration, a trapezoid whose acceleration
+  // cannot cover the distance in time) refuses the whole mission, before anything changes.
+  for (const core::TrajectorySpec& h : deployment) {
+    [[maybe_unused]] const core::Trajectory check(h, spec->sigma_s);  // throws if unflyable
+  }
   spec->formation.kind = kind;
   spec->formation.radius_m = m.radius_m();
   spec->formation.period_steps = m.period_steps();
@@ -219,10 +266,7 @@ MissionInfo ApplyMission(const msg::Mission& m, core::SwarmSpec* spec) {
   spec->formation.direction = FromMsg(m.direction());
   spec->formation.offsets.clear();
   for (const auto& o : m.offsets()) spec->formation.offsets.push_back(FromMsg(o));
-  spec->deployment.clear();
-  for (const auto& t : m.trajectories()) {
-    spec->deployment.push_back({FromMsg(t.start()), FromMsg(t.target()), FromMsg(t.velocity())});
-  }
+  spec->deployment = std::move(deployment);
   spec->delay_compensated = m.delay_compensated();
   spec->steps = m.num_steps();
   return {m.revision(), m.num_steps(), m.start_time_ns()};

@@ -135,6 +135,49 @@ TEST(ConvertTest, MissionRoundTripThroughASpec) {
   core::SwarmSpec three;
   three.num_agents = 3;
   EXPECT_THROW(ApplyMission(MakeMission(spec, 8, 0), &three), std::invalid_argument);
+  // The default (constant velocity) travels as before: profile 0, no duration, no acceleration.
+  const msg::Mission plain = MakeMission(spec, 8, 0);
+  EXPECT_EQ(plain.trajectories()[0].profile(), msg::TRAJECTORY_CONSTANT_VELOCITY);
+  EXPECT_EQ(plain.trajectories()[0].duration_steps(), 0);
+  EXPECT_EQ(plain.trajectories()[0].accel_mps2(), 0.0);
+  EXPECT_EQ(other.deployment[0].profile, core::MotionProfileKind::kConstantVelocity);
+}
+
+TEST(ConvertTest, SmoothTrajectoriesReachTheAgents) {
+  // A plan's min-jerk and trapezoid trajectories reach the agent's spec unchanged, so the agent
+  // computes the same h_i(t) as the simulator.
+  core::SwarmSpec spec;
+  spec.num_agents = 2;
+  spec.formation.kind = core::FormationSpec::Kind::kOffsets;
+  spec.formation.offsets = {{0, 0, 0}, {0, 0, 0}};
+  core::TrajectorySpec jerk{{0, 0, 0}, {3, 4, 0}, {0.6, 0.8, 0}};
+  jerk.profile = core::MotionProfileKind::kMinJerk;
+  jerk.duration_steps = 42;
+  core::TrajectorySpec trap{{1, 0, 0}, {11, 0, 0}, {2, 0, 0}};
+  trap.profile = core::MotionProfileKind::kTrapezoid;
+  trap.duration_steps = 35;
+  trap.accel_mps2 = 1.0;
+  spec.deployment = {jerk, trap};
+  core::SwarmSpec agent;
+  agent.num_agents = 2;
+  ApplyMission(MakeMission(spec, 1, 0), &agent);
+  ASSERT_EQ(agent.deployment.size(), 2u);
+  EXPECT_EQ(agent.deployment[0].profile, core::MotionProfileKind::kMinJerk);
+  EXPECT_EQ(agent.deployment[0].duration_steps, 42);
+  EXPECT_EQ(agent.deployment[1].profile, core::MotionProfileKind::kTrapezoid);
+  EXPECT_EQ(agent.deployment[1].duration_steps, 35);
+  EXPECT_EQ(agent.deployment[1].accel_mps2, 1.0);
+  EXPECT_EQ(agent.deployment[1].target, (core::Vec3{11, 0, 0}));
+  // A smooth trajectory without a duration, or a trapezoid without acceleration, is refused.
+  msg::Mission bad = MakeMission(spec, 1, 0);
+  bad.trajectories()[0].duration_steps(0);
+  EXPECT_THROW(ApplyMission(bad, &agent), std::invalid_argument);
+  bad = MakeMission(spec, 1, 0);
+  bad.trajectories()[1].accel_mps2(0.0);
+  EXPECT_THROW(ApplyMission(bad, &agent), std::invalid_argument);
+  // 10 m at 0.1 m/s^2 needs 2 sqrt(10 / 0.1) = 20 s, more than 35 steps of 0.2 s.
+  bad.trajectories()[1].accel_mps2(0.1);
+  EXPECT_THROW(ApplyMission(bad, &agent), std::invalid_argument);
 }
 
 TEST(ParticipantNameTest, AgentNamesParseStrictly) {

@@ -80,12 +80,67 @@ struct FormationSpec {
   std::vector<Vec3> offsets;   ///< kOffsets: one per agent [m]
 };
 
-/// A deployment trajectory h_i(t) (paper Section III-C, Eq. 21): a straight line from `start` at a
-/// constant velocity that reaches `target` and then holds there.
+/// How h_i(t) moves along its straight line (skein/core/motion_profile.h).
+enum class MotionProfileKind {
+  kConstantVelocity,  ///< the paper's line: constant velocity, then hold (default)
+  kMinJerk,           ///< rest to rest, s(tau) = D (10 tau^3 - 15 tau^4 + 6 tau^5)
+  kTrapezoid,         ///< rest to rest: constant acceleration, cruise, constant deceleration
+};
+
+/// A deployment trajectory h_i(t) (paper Section III-C, Eq. 21): a straight line from `start` that
+/// reaches `target` and then holds there.
 struct TrajectorySpec {
   Vec3 start = {0, 0, 0};     ///< [m]
   Vec3 target = {0, 0, 0};    ///< [m]
-  Vec3 velocity = {0, 0, 0};  ///< [m/s]; must point from start to target (or be zero)
+  Vec3 velocity = {0, 0, 0};  ///< [m/s]; kConstantVelocity: must point from start to target (or
+                              ///< be zero). Smooth profiles ignore it (the planner writes the peak
+                              ///< velocity here, for reports).
+  MotionProfileKind profile = MotionProfileKind::kConstantVelocity;
+  /// Smooth profiles: the arrival step K >= 1 (duration K sigma); ignored by kConstantVelocity.
+  std::int64_t duration_steps = 0;
+  /// kTrapezoid: the ramp acceleration [m/s^2], > 0; the cruise speed follows from the distance
+  /// and the duration. Ignored by the other profiles.
+  double accel_mps2 = 0.0;
+};
+
+/// The motion profile of a deployment plan and its limits. A limit of 0 means "none".
+struct MotionProfileSpec {
+  MotionProfileKind kind = MotionProfileKind::kConstantVelocity;
+  double v_max_mps = 0.0;   ///< speed limit along the line [m/s]; 0: none
+  double a_max_mps2 = 0.0;  ///< acceleration limit [m/s^2]; 0: none (required by kTrapezoid)
+};
+
+/// One sub-formation of case 2 (paper Section III-C): its UAVs share one trajectory h (h_i = h_j)
+/// to the target area's centre, and fly the group's formation offsets f_i around it, so that
+/// UAV i ends at O_i = area + f_i.
+struct DeploymentGroup {
+  std::vector<int> agents;    ///< 0-based agent indices, distinct
+  Vec3 area = {0, 0, 0};      ///< the target area's centre, where h ends [m]
+  std::vector<Vec3> offsets;  ///< f_i per member, in `agents` order [m]
+  std::optional<Vec3> start;  ///< where h starts [m]; default: see DeploymentPlanSpec::starts
+};
+
+/// A deployment mission as a user writes it (`deployment_plan:` in the scenario file); the planner
+/// (skein/core/deployment_plan.h) turns it into per-agent trajectories h_i and offsets f_i.
+struct DeploymentPlanSpec {
+  enum class Case {
+    kIndependent,    ///< case 1: each UAV to its own target, f_i = 0
+    kSubFormations,  ///< case 2: groups share h and fly a formation within the group
+  };
+  Case kind = Case::kIndependent;
+  /// UAV start positions, one per agent [m]; empty: the origin for every UAV (the paper's h(0)).
+  std::vector<Vec3> starts;
+  /// kIndependent: N targets [m]. With `assign` the planner matches UAVs to them (minimum total
+  /// distance, skein/core/assignment.h); without, targets[i] is agent i's.
+  std::vector<Vec3> targets;
+  bool assign = true;
+  std::vector<DeploymentGroup> groups;  ///< kSubFormations: every agent in exactly one group
+  /// Timing: at most one of these is > 0. speed: constant_velocity only [m/s]; duration: every
+  /// trajectory takes this long [s]. Neither: the fastest the limits allow (or v_max for
+  /// constant_velocity).
+  double speed_mps = 0.0;
+  double duration_s = 0.0;
+  MotionProfileSpec profile;
 };
 
 /// Initial agent states: drawn uniformly from a box by the counter-based random function, or
@@ -110,6 +165,9 @@ struct SwarmSpec {
   DelayModelSpec delays;
   FormationSpec formation;
   std::vector<TrajectorySpec> deployment;  ///< empty: no deployment (h = 0); else one per agent
+  /// The `deployment_plan:` this scenario was written with, if any. `deployment` and `formation`
+  /// already hold its result; core::PlanDeployment(*deployment_plan, ...) recomputes the report.
+  std::optional<DeploymentPlanSpec> deployment_plan;
   bool delay_compensated = false;  ///< compare delayed samples with r at the sample's own step
   InitialStateSpec initial;
   std::uint64_t seed = 1;
