@@ -162,7 +162,10 @@ TEST(FlightPlanCheckTest, SeparationAtTheClosestApproachBetweenSamples) {
   EXPECT_EQ(v->message, "UAVs 2 and 4 are 0.12 m apart at t = 7.80 s (minimum 0.30 m)");
   // Samples alone (7.5 s and 8.0 s) are 0.6 m and 0.41 m apart: the check sees between them.
   l.min_separation_m = 0.121;
-  EXPECT_TRUE(FindFirstViolation(paths, l));
+  const auto close = FindFirstViolation(paths, l);
+  ASSERT_TRUE(close);
+  // A breach by less than a centimetre is printed with the digits that tell the two apart.
+  EXPECT_EQ(close->message, "UAVs 2 and 4 are 0.120 m apart at t = 7.80 s (minimum 0.121 m)");
   l.min_separation_m = 0.119;
   EXPECT_FALSE(FindFirstViolation(paths, l));
 }

@@ -25,6 +25,14 @@ std::string Format(const char* fmt, auto... args) {
   return buf;
 }
 
+/// Decimals to print a value and the limit it breaks with: 2, or more until the two differ, so a
+/// breach never reads "0.20 m (minimum 0.20 m)".
+int Decimals(double value, double limit) {
+  int d = 2;
+  while (d < 6 && Format("%.*f", d, value) == Format("%.*f", d, limit)) ++d;
+  return d;
+}
+
 /// Keeps the earlier of `best` and `candidate` (ties: the one found first).
 void KeepEarliest(std::optional<FlightViolation>& best, FlightViolation candidate) {
   if (!best || candidate.time_s < best->time_s) best = std::move(candidate);
@@ -80,8 +88,9 @@ std::optional<FlightViolation> FirstGeofence(const std::vector<FlightPath>& path
         v.axis = a;
         v.value = x;
         v.limit = low ? box.min_m[a] : box.max_m[a];
-        v.message = Format("UAV %d leaves the geofence at t = %.2f s (%c = %.2f m %c %.2f m)",
-                           path.uav_id, s.time_s, kAxis[a], x, low ? '<' : '>', v.limit);
+        const int d = Decimals(x, v.limit);
+        v.message = Format("UAV %d leaves the geofence at t = %.2f s (%c = %.*f m %c %.*f m)",
+                           path.uav_id, s.time_s, kAxis[a], d, x, low ? '<' : '>', d, v.limit);
         KeepEarliest(best, std::move(v));
         found = true;
         break;
@@ -111,8 +120,9 @@ std::optional<FlightViolation> FirstSpeed(const std::vector<FlightPath>& paths, 
       v.time_s = s[k].time_s;
       v.value = speed;
       v.limit = v_max;
-      v.message = Format("UAV %d flies at %.2f m/s at t = %.2f s (maximum %.2f m/s)", path.uav_id,
-                         speed, s[k].time_s, v_max);
+      const int d = Decimals(speed, v_max);
+      v.message = Format("UAV %d flies at %.*f m/s at t = %.2f s (maximum %.*f m/s)", path.uav_id,
+                         d, speed, s[k].time_s, d, v_max);
       KeepEarliest(best, std::move(v));
       break;
     }
@@ -137,8 +147,9 @@ std::optional<FlightViolation> FirstAcceleration(const std::vector<FlightPath>& 
       v.time_s = s[k].time_s;
       v.value = accel;
       v.limit = a_max;
-      v.message = Format("UAV %d accelerates at %.2f m/s^2 at t = %.2f s (maximum %.2f m/s^2)",
-                         path.uav_id, accel, s[k].time_s, a_max);
+      const int d = Decimals(accel, a_max);
+      v.message = Format("UAV %d accelerates at %.*f m/s^2 at t = %.2f s (maximum %.*f m/s^2)",
+                         path.uav_id, d, accel, s[k].time_s, d, a_max);
       KeepEarliest(best, std::move(v));
       break;
     }
@@ -180,8 +191,9 @@ std::optional<FlightViolation> FirstSeparation(const std::vector<FlightPath>& pa
         v.time_s = t;
         v.value = dist;
         v.limit = min_sep;
-        v.message = Format("UAVs %d and %d are %.2f m apart at t = %.2f s (minimum %.2f m)", i, j,
-                           dist, t, min_sep);
+        const int d = Decimals(dist, min_sep);
+        v.message = Format("UAVs %d and %d are %.*f m apart at t = %.2f s (minimum %.*f m)", i, j,
+                           d, dist, t, d, min_sep);
         KeepEarliest(best, std::move(v));
       }
     }

@@ -77,7 +77,8 @@ struct StartTrajectory2 {
 enum class TrajectoryLocation : std::uint8_t { kInvalid = 0, kMemory = 1 };
 /// crtpCommanderTrajectoryType_t (firmware crtp_commander_high_level.h).
 enum class TrajectoryType : std::uint8_t { kPoly4d = 0, kPoly4dCompressed = 1 };
-/// Trajectory ids 0..30 (firmware NUM_TRAJECTORY_DEFINITIONS = 31; larger ids get ENOEXEC).
+/// Trajectory ids 0..30 (firmware NUM_TRAJECTORY_DEFINITIONS = 31): defining a larger id gets
+/// ENOEXEC; starting one is ignored with result 0 (crtp_commander_high_level.c).
 inline constexpr std::uint8_t kNumTrajectoryDefinitions = 31;
 
 /// Names pieces already in trajectory memory as trajectory `trajectory_id`. No group mask: the
