@@ -28,6 +28,11 @@ void SetpointSource::set_start_time_ns(std::int64_t start_time_ns) {
   start_time_ns_ = start_time_ns;
 }
 
+std::int64_t SetpointSource::start_time_ns() const {
+  std::lock_guard lock(mutex_);
+  return start_time_ns_;
+}
+
 void SetpointSource::Update(int agent_id, std::int64_t step, const core::AgentState& xi,
                             std::int64_t source_time_ns) {
   if (agent_id < 1 || agent_id > static_cast<int>(latest_.size())) {

@@ -48,6 +48,7 @@ class SetpointSource {
   std::optional<RoomSetpoint> At(int agent_id, std::int64_t now_ns) const;
 
   void set_start_time_ns(std::int64_t start_time_ns);
+  std::int64_t start_time_ns() const;
 
   /// Blocks until an Update() newer than `seen` or `deadline`; returns the update count, so that
   /// the uplink can send a setpoint as soon as a state arrives instead of at its next tick.

@@ -209,6 +209,9 @@ std::vector<UavHealth> Uplink::Health(std::int64_t now_ns, const SetpointSource*
       if (const auto sp = source->At(h.agent_id, now_ns)) {
         h.data_age_s = sp->data_age_s;
         h.setpoint_in_geofence = Inside(fleet_.uplink.geofence, sp->p_R);
+      } else if (now_ns > source->start_time_ns()) {
+        // No state yet although the mission has started: as old as step 0's instant.
+        h.data_age_s = static_cast<double>(now_ns - source->start_time_ns()) * 1e-9;
       }
     }
     h.tracking_error_m = uav->last_error_m;

@@ -34,6 +34,13 @@ UplinkRun::~UplinkRun() {
   if (thread_.joinable()) {
     mission_over_ = true;
     thread_.join();
+  } else if (airborne_) {
+    try {
+      uplink_->LandAll(
+          {LandReason::kInterrupted, {}, "the ground station stopped before the mission"}, Hooks());
+    } catch (const std::exception& e) {
+      spdlog::error("uplink: landing failed: {}", e.what());
+    }
   }
 }
 
@@ -43,8 +50,10 @@ UplinkHooks UplinkRun::Hooks() {
 }
 
 bool UplinkRun::TakeOffAndPosition() {
+  airborne_ = true;
   const SafetyDecision d = uplink_->TakeOffAndPosition(Hooks());
   if (!d.land()) return true;
+  airborne_ = false;
   spdlog::error("uplink: landing before the mission: {}", d.message);
   uplink_->LandAll(d, Hooks());
   landed_ = true;
@@ -54,6 +63,7 @@ bool UplinkRun::TakeOffAndPosition() {
 void UplinkRun::Start(std::int64_t start_time_ns) {
   if (landed_) return;
   source_->set_start_time_ns(start_time_ns);
+  airborne_ = false;  // the thread lands the fleet from here on
   thread_ = std::thread([this, start_time_ns] {
     SafetyDecision d;
     try {

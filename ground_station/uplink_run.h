@@ -32,6 +32,8 @@ class UplinkRun {
   UplinkRun(const std::string& fleet_path, UplinkMode mode, double fit_error_m,
             const core::SwarmSpec& spec, LinkOpener open_link = {},
             BroadcastOpener open_broadcast = {});
+  /// Joins the flying thread; a fleet that took off but never flew the mission (the ground station
+  /// failed before it started) is landed here.
   ~UplinkRun();
   UplinkRun(const UplinkRun&) = delete;
   UplinkRun& operator=(const UplinkRun&) = delete;
@@ -56,6 +58,7 @@ class UplinkRun {
   std::unique_ptr<SetpointSource> source_;
   std::atomic<bool> mission_over_{false};
   std::thread thread_;
+  bool airborne_ = false;  // took off and not yet handed to the flying thread or landed
   bool landed_ = false;
 };
 

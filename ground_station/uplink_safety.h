@@ -40,8 +40,8 @@ struct SafetyDecision {
 };
 
 /// The first reason found, in the order of LandReason. `t_m_s` is the scenario's delay bound; the
-/// bounds come from the fleet file. A UAV with no agent data yet is not a loss until its data
-/// has been late by t_m.
+/// bounds come from the fleet file. A UAV with no agent data (nullopt) is not a loss; the uplink
+/// gives an agent that has sent nothing since the mission started the age of step 0's instant.
 SafetyDecision Supervise(const std::vector<UavHealth>& fleet, const config::UplinkSettings& uplink,
                          double t_m_s, bool stop_requested, bool mission_finished);
 

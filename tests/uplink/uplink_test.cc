@@ -59,14 +59,15 @@ class UplinkTest : public testing::Test {
 
   // Publishes xi(k) one period ahead of its instant, as the realtime agents do, up to
   // `last_step`; sets finished_ after the last step's instant if it is the mission's end.
-  void Feed(SetpointSource* source, std::int64_t start_ns, std::int64_t last_step) {
-    feeder_ = std::thread([this, source, start_ns, last_step] {
+  void Feed(SetpointSource* source, std::int64_t start_ns, std::int64_t last_step,
+            int silent_agent = 0) {
+    feeder_ = std::thread([this, source, start_ns, last_step, silent_agent] {
       core::Simulator sim(spec_);
       for (std::int64_t k = 0; k <= last_step; ++k) {
         const std::int64_t at = start_ns + (k - 1) * cli::SecondsToNs(spec_.sigma_s);
         cli::SleepUntilMonotonic(cli::NowMonotonicNs() + (at - cli::NowRealtimeNs()));
         for (int i = 1; i <= spec_.num_agents; ++i) {
-          source->Update(i, k, sim.states()[i - 1], cli::NowRealtimeNs());
+          if (i != silent_agent) source->Update(i, k, sim.states()[i - 1], cli::NowRealtimeNs());
         }
         if (k < last_step) sim.Step();
       }
@@ -79,15 +80,16 @@ class UplinkTest : public testing::Test {
 
   // Connects, takes off and positions the fleet, then feeds the swarm's states from `lead_s` on
   // up to `last_step`.
-  std::unique_ptr<SetpointSource> TakeOffAndFeed(Uplink* uplink, double lead_s,
-                                                 std::int64_t last_step) {
+  // Owned by the fixture, so that it outlives the feeder thread (joined in TearDown).
+  const SetpointSource* TakeOffAndFeed(Uplink* uplink, double lead_s, std::int64_t last_step,
+                                       int silent_agent = 0) {
     uplink->Connect();
     EXPECT_FALSE(uplink->TakeOffAndPosition(hooks_).land());
     const std::int64_t start_ns = cli::NowRealtimeNs() + cli::SecondsToNs(lead_s);
-    auto source =
+    source_ =
         std::make_unique<SetpointSource>(spec_.num_agents, spec_.sigma_s, start_ns, fleet_.uplink);
-    Feed(source.get(), start_ns, last_step);
-    return source;
+    Feed(source_.get(), start_ns, last_step, silent_agent);
+    return source_.get();
   }
 
   core::SwarmSpec spec_;
@@ -96,6 +98,7 @@ class UplinkTest : public testing::Test {
   std::atomic<bool> stop_{false};
   std::atomic<bool> finished_{false};
   UplinkHooks hooks_;
+  std::unique_ptr<SetpointSource> source_;
   std::thread feeder_;
 };
 
@@ -145,6 +148,20 @@ TEST_F(UplinkTest, DataOlderThanTmLandsTheFleet) {
     ASSERT_TRUE(u.final_pose.has_value());
     EXPECT_LT(u.final_pose->p_m[2], 0.05) << u.name << " did not land";
   }
+}
+
+TEST_F(UplinkTest, AnAgentThatNeverReportsLandsTheFleetOnceTmHasPassed) {
+  Uplink uplink(fleet_, PlanUplink(spec_, fleet_));
+  const auto source = TakeOffAndFeed(&uplink, 0.2, spec_.steps, /*silent_agent=*/2);
+  const auto began = std::chrono::steady_clock::now();
+  const SafetyDecision d = uplink.Stream(*source, spec_.delays.t_m_s, hooks_);
+  EXPECT_EQ(d.reason, LandReason::kDataLost) << d.message;
+  EXPECT_EQ(d.uavs, std::vector<int>{2});
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  EXPECT_GT(waited, 0.2 + spec_.delays.t_m_s - 0.05);  // the start, then t_m
+  EXPECT_LT(waited, 0.2 + spec_.delays.t_m_s + 0.2);
+  uplink.LandAll(d, hooks_);
 }
 
 TEST_F(UplinkTest, AUavThatStopsAnsweringIsReportedAndTheOthersLand) {
