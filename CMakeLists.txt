@@ -254,6 +254,14 @@ include(cmake/crtp_link.cmake)
 include(cmake/cfsim.cmake)
 include(cmake/uplink.cmake)
 
+# --- Hardening: DDS Security, the netem control plane, faults, input limits, fuzzing, soak -------
+include(cmake/security.cmake)
+include(cmake/control_plane.cmake)
+include(cmake/faults.cmake)
+include(cmake/limits.cmake)
+include(cmake/fuzz.cmake)
+include(cmake/soak.cmake)
+
 # --- Topology generators across implementations ------------------------------------------------
 # The edges the scenario loader generates (skein-print-edges) must equal, in order, those of the
 # separate Python implementation in bench/peer_numpy.py --print-edges (Debian's python3: numpy,

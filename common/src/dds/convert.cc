@@ -97,11 +97,12 @@ msg::ClockTick ToMsg(const ClockTickReport& t) {
   m.finished(t.finished);
   m.live_agents(t.live_agents);
   m.expected_samples(t.expected_samples);
+  m.abort_reason(t.abort_reason);
   return m;
 }
 
 ClockTickReport FromMsg(const msg::ClockTick& m) {
-  return {m.step(), m.finished(), m.live_agents(), m.expected_samples()};
+  return {m.step(), m.finished(), m.live_agents(), m.expected_samples(), m.abort_reason()};
 }
 
 msg::NetemConfig ToMsg(const NetemChangeReport& c) {

@@ -5,6 +5,7 @@
 /// are 1-based, as on the wire.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "skein/config/netem_change.h"
@@ -66,6 +67,7 @@ struct ClockTickReport {
   bool finished = false;
   std::vector<std::uint32_t> live_agents;
   std::vector<std::uint32_t> expected_samples;
+  std::string abort_reason;  ///< non-empty: the lockstep mission is aborted, for this reason
 };
 
 /// What an agent or netem keeps of skein/mission besides the scenario parts it applies to its spec.
