@@ -32,6 +32,7 @@ find_package(GTest REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
 
 # --- Core: pure, deterministic, no DDS, no YAML -------------------------------------------------
 add_library(skein_core
@@ -70,7 +71,8 @@ add_library(skein::core ALIAS skein_core)
 # --- Config: the only place yaml-cpp appears --------------------------------------------------
 add_library(skein_config common/src/config/load.cc common/src/config/yaml_reader.cc
   common/src/config/qos.cc common/src/config/netem_change.cc)
-target_link_libraries(skein_config PUBLIC skein_core PRIVATE yaml-cpp $<BUILD_INTERFACE:skein_warnings>)
+target_link_libraries(skein_config PUBLIC skein_core PRIVATE yaml-cpp fmt::fmt
+  $<BUILD_INTERFACE:skein_warnings>)
 add_library(skein::config ALIAS skein_config)
 
 # --- Process plumbing: command line (CLI11), logging (spdlog), clocks, run outputs (JSON) --------
@@ -95,7 +97,10 @@ add_custom_command(
   COMMAND ${FASTDDSGEN} -typeobject -replace -d ${SKEIN_IDL_OUT} ${CMAKE_SOURCE_DIR}/idl/skein.idl
   COMMAND ${CMAKE_COMMAND} -DFILE=${SKEIN_IDL_OUT}/skeinTypeObject.cxx
     -P ${CMAKE_SOURCE_DIR}/cmake/patch_typeobject.cmake
+  COMMAND ${CMAKE_COMMAND} -DFILE=${SKEIN_IDL_OUT}/skeinPubSubTypes.cxx
+    -P ${CMAKE_SOURCE_DIR}/cmake/patch_pubsubtypes.cmake
   DEPENDS ${CMAKE_SOURCE_DIR}/idl/skein.idl ${CMAKE_SOURCE_DIR}/cmake/patch_typeobject.cmake
+    ${CMAKE_SOURCE_DIR}/cmake/patch_pubsubtypes.cmake
   COMMENT "fastddsgen -typeobject idl/skein.idl"
   VERBATIM)
 add_library(skein_msgs STATIC ${SKEIN_IDL_SOURCES})

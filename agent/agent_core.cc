@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <vector>
 
+#include "agent/rejoin.h"
 #include "skein/cli/clock.h"
 #include "skein/dds/participant.h"
 
@@ -22,8 +24,7 @@ AgentCore::AgentCore(const core::SwarmSpec& spec, int id)
       rejection_log_(core::kNumSampleVerdicts) {
   ctx_.self_id = id;
   ctx_.topology = &controller_.topology();
-  ctx_.limits.num_agents = spec.num_agents;
-  ctx_.limits.tau_m = spec.tau_m();
+  ctx_.limits = core::SampleLimitsFor(spec);
   counters_.neighbour_steps.assign(static_cast<std::size_t>(spec.num_agents), 0);
   const int degree = controller_.topology().degree(id - 1);
   lockstep_used_.reserve(static_cast<std::size_t>(degree));
@@ -59,6 +60,19 @@ void AgentCore::OfferPeer(std::string_view writer, const dds::StateReport& s) {
 
 core::AgentStepResult AgentCore::TickRealtime(std::int64_t due_rt_ns) {
   return Step(table_.Collect(step(), due_rt_ns, &counters_.stale_drops));
+}
+
+void AgentCore::BeginRejoin(std::int64_t k) { controller_.Restart(k, controller_.state()); }
+
+int AgentCore::FinishRejoin(std::int64_t due_rt_ns) {
+  const std::int64_t k = step();
+  const std::span<const core::NeighbourSample> held =
+      table_.Collect(k, due_rt_ns, &counters_.stale_drops);
+  const std::vector<core::NeighbourSample> samples(held.begin(), held.end());
+  controller_.Restart(
+      k, EstimateRejoinState(controller_.reference(), id() - 1, k, samples, controller_.state()));
+  table_.Clear();  // control uses only what arrives from now on
+  return static_cast<int>(samples.size());
 }
 
 void AgentCore::OfferRelayedLockstep(std::string_view writer, const dds::RelayedSample& s) {

@@ -49,6 +49,18 @@ class AgentCore {
   /// Step k = step(), due at `due_rt_ns` (CLOCK_REALTIME of the step's nominal instant).
   core::AgentStepResult TickRealtime(std::int64_t due_rt_ns);
 
+  // ---- realtime rejoin (agent/rejoin.h): started after the mission's start ----------------------
+  /// Goes on from step k (samples offered from now on are judged against it), with the mission's
+  /// initial state until FinishRejoin. May be called again with a later k while listening.
+  void BeginRejoin(std::int64_t k);
+  /// Neighbours whose sample is held, of how many.
+  int neighbours_heard() const { return table_.held(); }
+  int degree() const { return table_.degree(); }
+  /// Re-estimates xi(step()) from the neighbour samples held that are young enough at the step's
+  /// nominal instant `due_rt_ns` (EstimateRejoinState), then forgets them: control uses only what
+  /// arrives from then on. @returns the number of neighbours used.
+  int FinishRejoin(std::int64_t due_rt_ns);
+
   // ---- lockstep: netem announces how many samples each step brings ------------------------------
   /// A relayed sample for step step() or step() + 1; any other step is refused.
   void OfferRelayedLockstep(std::string_view writer, const dds::RelayedSample& s);

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "agent/agent_core.h"
+#include "agent/rejoin.h"
 #include "skein/cli/clock.h"
 #include "skein/cli/latency_histogram.h"
 #include "skein/cli/log.h"
@@ -15,6 +16,7 @@
 #include "skein/dds/convert.h"
 #include "skein/dds/endpoint.h"
 #include "skein/dds/link_dst_filter.h"
+#include "skein/dds/lockstep_watch.h"
 #include "skein/dds/mission_wait.h"
 #include "skein/dds/topics.h"
 #include "skeinPubSubTypes.h"
@@ -30,6 +32,8 @@ using ClockReader = dds::Reader<msg::ClockTickPubSubType, msg::ClockTick>;
 constexpr double kRepublishPeriodS = 0.2;      // lockstep: keep our state visible while waiting
 constexpr double kLockstepLingerS = 5.0;       // after the last step, until netem says finished
 constexpr double kReaderMatchTimeoutS = 10.0;  // before the first state: the recorder and netem
+constexpr double kRejoinMatchTimeoutS = 3.0;   // a late (restarted) agent: its readers and netem
+constexpr double kRejoinListenMaxS = 2.0;      // ... and how long it listens for its neighbours
 constexpr auto kPoll = std::chrono::milliseconds(20);
 
 }  // namespace
@@ -82,14 +86,23 @@ class AgentNode::Impl {
   // A state written before a reader has matched our writer is lost for that reader (volatile), and
   // only the writer can tell: before the first state, wait until the recorder and (with netem)
   // netem have matched, or until the realtime start or kReaderMatchTimeoutS.
+  // An agent that starts after the mission's start (restarted) waits kRejoinMatchTimeoutS for
+  // them and for its own sample reader: it rejoins from what its neighbours send.
   void WaitForStateReaders() {
     const int want = opt_.no_netem ? 1 : 2;
     std::int64_t deadline = cli::NowMonotonicNs() + cli::SecondsToNs(kReaderMatchTimeoutS);
-    if (realtime_) {
+    const bool late = realtime_ && cli::NowRealtimeNs() >= mission_.start_time_ns;
+    if (late) {
+      deadline = cli::NowMonotonicNs() + cli::SecondsToNs(kRejoinMatchTimeoutS);
+    } else if (realtime_) {
       deadline =
           std::min(deadline, mission_.start_time_ns - cli::NowRealtimeNs() + cli::NowMonotonicNs());
     }
-    if (!cli::PollUntil([&] { return state_out_.matched() >= want; }, deadline)) {
+    const auto ready = [&] {
+      const int inputs = samples_in_ ? samples_in_->matched() : states_in_->matched();
+      return state_out_.matched() >= want && (!late || inputs >= 1);
+    };
+    if (!cli::PollUntil(ready, deadline)) {
       spdlog::warn("{} of {} state readers matched before the first state", state_out_.matched(),
                    want);
     }
@@ -110,23 +123,34 @@ class AgentNode::Impl {
     std::optional<dds::ClockTickReport> tick;
     bool netem_finished = false;
     std::int64_t last_republish = cli::NowMonotonicNs();
+    // Without netem, the clock, nothing moves: give up rather than wait forever.
+    dds::LockstepWatch watch(
+        cli::SecondsToNs(opt_.netem_timeout_s.value_or(
+            dds::DefaultNetemTimeoutS(participant_.settings().lease_duration_s))),
+        cli::NowMonotonicNs());
     const auto take_clock = [&] {
       clock_in_->TakeEach([&](const dds::Received<msg::ClockTick>& c) {
-        if (c.writer != dds::kNetemParticipantName) {
+        dds::ClockTickReport t = dds::FromMsg(c.data);
+        if (!watch.OnTick(c.writer, t, cli::NowMonotonicNs())) {
           cli::LogThrottled(clock_log_, cli::LogLevel::warn, "ignoring a clock tick from '{}'",
                             c.writer);
           return;
         }
-        dds::ClockTickReport t = dds::FromMsg(c.data);
         netem_finished = netem_finished || t.finished;
         if (t.step == core_->step()) tick = std::move(t);
       });
+      watch.OnMatched(clock_in_->matched(), cli::NowMonotonicNs());
     };
     while (!cli::StopRequested() && !core_->finished()) {
       samples_in_->TakeEach([&](const dds::Received<msg::LinkSample>& r) {
         core_->OfferRelayedLockstep(r.writer, dds::FromMsg(r.data));
       });
       take_clock();
+      if (watch.Check(cli::NowMonotonicNs())) {
+        spdlog::error("stopping at step {}: {}", core_->step(), watch.reason());
+        aborted_ = watch.reason();
+        return cli::kExitFailure;
+      }
       if (netem_finished) {
         spdlog::info("netem finished the run at step {}", core_->step());
         return cli::kExitOk;
@@ -185,6 +209,7 @@ class AgentNode::Impl {
     // never makes a sample look fresher than it is, and phase < sigma / 2 leaves time for the hop.
     const std::int64_t phase_ns = cli::SecondsToNs(
         ResolveTickPhase(opt_.tick_phase, opt_.id, spec_.num_agents) * spec_.sigma_s);
+    if (cli::NowRealtimeNs() >= mission_.start_time_ns && !Rejoin()) return cli::kExitOk;
     Publish(nullptr);
     while (!cli::StopRequested() && !core_->finished()) {
       const std::int64_t k = core_->step();
@@ -207,6 +232,74 @@ class AgentNode::Impl {
       cli::SleepUntilMonotonic(std::min(until, cli::NowMonotonicNs() + period_ns_ / 2));
     }
     return cli::kExitOk;
+  }
+
+  // The mission is flying already (this process was restarted, or is late): listen to the
+  // neighbours' own states, following the mission's clock step by step, until every one has been
+  // heard (at least RejoinListenNs, at most kRejoinListenMaxS), then take the next step due and
+  // re-estimate our lost state from them (agent/rejoin.h). They are read from skein/state directly
+  // (as in direct mode, with the same identity checks): netem relays nothing to an agent it
+  // declared dead until that agent publishes a state again, and we have none to publish yet.
+  // Control then uses netem's relays only. @returns false if the mission is over.
+  bool Rejoin() {
+    const std::int64_t listen_ns = RejoinListenNs(period_ns_, cli::SecondsToNs(spec_.delays.t_m_s));
+    const std::int64_t t0_rt = cli::NowRealtimeNs();
+    const auto clock_step = [&](std::int64_t ahead_ns) {
+      return RejoinStep(mission_.start_time_ns, period_ns_, cli::NowRealtimeNs() + ahead_ns,
+                        spec_.steps);
+    };
+    std::optional<StateReader> own_reader;
+    StateReader* peers = states_in_ ? &*states_in_ : nullptr;
+    if (peers == nullptr) {
+      try {
+        own_reader.emplace(
+            participant_, dds::kStateTopic,
+            dds::MakeReaderQos(participant_.settings(), dds::TopicKind::kState, timing_));
+        peers = &*own_reader;
+        cli::PollUntil([&] { return peers->matched() >= core_->degree(); },
+                       cli::NowMonotonicNs() + cli::SecondsToNs(kRejoinMatchTimeoutS));
+      } catch (const std::exception& e) {
+        spdlog::warn(
+            "cannot read the neighbours' states to rejoin ({}); starting from the "
+            "mission's initial state",
+            e.what());
+      }
+    }
+    const std::int64_t t0 = cli::NowMonotonicNs();
+    while (peers != nullptr && !cli::StopRequested() && clock_step(0) < spec_.steps) {
+      core_->BeginRejoin(clock_step(0));  // samples are judged against the step now due
+      peers->TakeEach([&](const dds::Received<msg::AgentState>& r) {
+        core_->OfferPeer(r.writer, dds::FromMsg(r.data));
+      });
+      const std::int64_t listened = cli::NowMonotonicNs() - t0;
+      const int heard = core_->neighbours_heard();
+      if (listened >= cli::SecondsToNs(kRejoinListenMaxS) ||
+          (listened >= listen_ns &&
+           (heard == core_->degree() || (heard > 0 && listened >= 2 * listen_ns)))) {
+        break;
+      }
+      peers->Wait(kPoll);
+    }
+    // Half a period ahead: time to publish xi(k) before step k is due.
+    const std::int64_t k = clock_step(period_ns_ / 2);
+    if (k >= spec_.steps) {
+      spdlog::warn("the mission ended {:.1f} s ago: nothing to rejoin",
+                   static_cast<double>(cli::NowRealtimeNs() - mission_.start_time_ns -
+                                       spec_.steps * period_ns_) /
+                       1e9);
+      return false;
+    }
+    core_->BeginRejoin(k);
+    const int used = core_->FinishRejoin(mission_.start_time_ns + k * period_ns_);
+    rejoined_at_ = k;
+    const core::AgentState x = core_->Report(nullptr, 0, 0).state;
+    spdlog::warn(
+        "rejoining the running mission at step {} ({:.2f} s after its start), the state "
+        "re-estimated from {} of {} neighbours{}: pos ({:.3f}, {:.3f}, {:.3f})",
+        k, static_cast<double>(t0_rt - mission_.start_time_ns) / 1e9, used, core_->degree(),
+        used == 0 ? " (none heard: the mission's initial state)" : "", x.pos[0], x.pos[1],
+        x.pos[2]);
+    return true;
   }
 
   std::uint64_t deadline_misses() const {
@@ -241,12 +334,14 @@ class AgentNode::Impl {
                         {"deadline_misses", deadline_misses()},
                         {"link_changes", c.link_changes},
                         {"neighbour_steps", used}};
+    if (!aborted_.empty()) s["aborted"] = aborted_;
     if (realtime_) {
       s["ticks"] = lateness_.count();
       s["jitter_p50_us"] = lateness_.Percentile(0.5) / 1e3;
       s["jitter_p99_us"] = lateness_.Percentile(0.99) / 1e3;
       s["jitter_max_us"] = lateness_.max() / 1e3;
       s["late_ticks"] = lateness_.CountAbove(period_ns_);  // woke more than a period late
+      s["rejoined_at_step"] = rejoined_at_;
     }
     return s;
   }
@@ -267,6 +362,8 @@ class AgentNode::Impl {
   cli::LatencyHistogram lateness_;
   std::int64_t period_ns_ = 0;
   cli::LogThrottle clock_log_;
+  std::string aborted_;            // why the run stopped early (stats), empty if it did not
+  std::int64_t rejoined_at_ = -1;  // realtime: the step a late start rejoined at (-1: none)
 };
 
 AgentNode::AgentNode(const core::SwarmSpec& spec, const config::DdsSettings& dds,

@@ -21,6 +21,11 @@ void AddAgentOptions(CLI::App& app, AgentOptions* o) {
   cli::AddRtPriorityOption(app, &o->rt_priority, "control loop");
   app.add_flag("--force", o->force, "run even if the gains are not stable without delay");
   cli::AddStatsJsonOption(app, &o->stats_json);
+  app.add_option("--netem-timeout", o->netem_timeout_s,
+                 "lockstep: stop with exit 1 when netem (the clock) has shown no sign of life for "
+                 "this many seconds")
+      ->default_str("the QoS lease_duration + 5")
+      ->check(cli::Positive());
 }
 
 double ResolveTickPhase(const std::string& text, int id, int n) {

@@ -3,6 +3,7 @@
 /// The agent's command line (skein-agent): its options, with their defaults stated once here, and
 /// the checks that need the scenario.
 
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -23,6 +24,9 @@ struct AgentOptions {
   int rt_priority = 0;              ///< realtime: SCHED_FIFO priority of the control loop
   bool force = false;               ///< run even with gains that are not delay-free stable
   std::string stats_json;
+  /// lockstep: give up (exit 1) when netem, the clock, shows no sign of life this long [s];
+  /// nullopt: DefaultNetemTimeoutS(the QoS lease)
+  std::optional<double> netem_timeout_s;
 };
 
 void AddAgentOptions(CLI::App& app, AgentOptions* options);

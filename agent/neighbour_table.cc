@@ -50,4 +50,13 @@ std::span<const core::NeighbourSample> NeighbourTable::Collect(std::int64_t k,
   return used_;
 }
 
+int NeighbourTable::held() const {
+  return static_cast<int>(
+      std::count_if(slots_.begin(), slots_.end(), [](const Slot& s) { return s.held; }));
+}
+
+void NeighbourTable::Clear() {
+  for (Slot& s : slots_) s.held = false;
+}
+
 }  // namespace skein::agent

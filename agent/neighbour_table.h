@@ -46,6 +46,11 @@ class NeighbourTable {
   /// `*dropped`); a sample of a later step than k is held for a later tick.
   std::span<const core::NeighbourSample> Collect(std::int64_t k, std::int64_t due_rt_ns,
                                                  std::uint64_t* dropped);
+  /// Neighbours with a sample held (not yet aged out by Collect).
+  int held() const;
+  /// Forgets every sample held.
+  void Clear();
+  int degree() const { return degree_; }
 
  private:
   struct Slot {

@@ -14,6 +14,10 @@ deadline_factor: 3.0          # DEADLINE of state and link samples = factor * si
 lifespan: t_m                 # LIFESPAN of state and link samples: t_m (the swarm's delay
                               # bound) or seconds > 0; older samples are dropped
 profiles_file: ""             # optional Fast DDS XML profiles file; relative to this file
+security:                     # DDS Security (authentication, access control, encryption)
+  enabled: true               # false (or `security: off`) only to debug: every process warns
+  pki_dir: ""                 # "": $SKEIN_PKI_DIR, else $XDG_DATA_HOME/skein/pki, else
+                              # ~/.local/share/skein/pki; made by skein-pki (the launcher runs it)
 topics:                       # reliability: best_effort | reliable; durability: volatile |
                               # transient_local; history: keep_all | KEEP_LAST depth >= 1
   state: {reliability: reliable, durability: volatile, history: 64}         # agent states

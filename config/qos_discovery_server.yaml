@@ -9,3 +9,5 @@ discovery:
   server: 127.0.0.1           # IPv4 address of the discovery server
   port: 11811                 # its UDP port, 1..65535
   server_id: 0                # its id, as in `fast-discovery-server -i 0`, 0..255
+security:
+  enabled: true               # the server must authenticate too: see config/README.md, "Security"

@@ -4,3 +4,5 @@ domain_id: 42                 # DDS domain, 0..232
 transport: udp                # UDPv4 only
 discovery:
   mode: simple                # multicast SPDP discovery
+security:
+  enabled: true               # authenticated, access-controlled, encrypted (see qos.yaml)

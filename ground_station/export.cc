@@ -1,8 +1,15 @@
 #include "ground_station/export.h"
 
+#include <sqlite3.h>
+
+#include <array>
 #include <charconv>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <memory>
+#include <set>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -14,6 +21,157 @@
 
 namespace skein::ground {
 namespace {
+
+/// The tables and columns an export reads; a database without them is not a skein recording.
+const std::map<std::string, std::vector<std::string>>& RequiredSchema() {
+  static const std::map<std::string, std::vector<std::string>> schema = {
+      {"meta", {"key", "value"}},
+      {"states",
+       {"step", "agent", "x", "y", "z", "vx", "vy", "vz", "ux", "uy", "uz", "internal_delay",
+        "source_time_ns", "received_ns"}},
+      {"links", {"step", "i", "j", "alive", "delay_ij", "delay_ji"}},
+  };
+  return schema;
+}
+
+/// A recording opened read-only (SQLITE_OPEN_READONLY): an export never writes to its input, so
+/// pointing it at the wrong file cannot turn that file into a database (Recorder's kOpen mode is
+/// read-write and creates the schema). The checks before sqlite3_open_v2 give a clear message for
+/// a missing, empty or non-SQLite file; the schema check for another program's database.
+class RecordingReader {
+ public:
+  explicit RecordingReader(const std::string& path) : path_(path) {
+    std::error_code ec;
+    const auto status = std::filesystem::status(path, ec);
+    if (ec || !std::filesystem::exists(status)) Refuse("does not exist");
+    if (!std::filesystem::is_regular_file(status)) Refuse("is not a regular file");
+    if (std::filesystem::file_size(path, ec) == 0 && !ec) Refuse("is empty");
+    {
+      // The 16-byte header of every SQLite 3 database file.
+      static constexpr char kMagic[] = "SQLite format 3";
+      std::array<char, sizeof(kMagic)> head{};
+      std::ifstream in(path, std::ios::binary);
+      if (!in) Refuse("cannot be read");
+      in.read(head.data(), static_cast<std::streamsize>(head.size()));
+      if (in.gcount() != static_cast<std::streamsize>(head.size()) ||
+          std::memcmp(head.data(), kMagic, sizeof(kMagic)) != 0) {
+        Refuse("is not an SQLite database");
+      }
+    }
+    sqlite3* raw = nullptr;
+    const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
+    db_.reset(raw);  // a handle is returned even on failure and must be closed
+    if (rc != SQLITE_OK) Fail("cannot open read-only");
+    sqlite3_busy_timeout(db_.get(), 5000);  // a ground station may still be writing it
+    for (const auto& [table, columns] : RequiredSchema()) {
+      std::set<std::string> have;
+      internal::Statement q = Prepare("SELECT name FROM pragma_table_info(?1)");
+      sqlite3_bind_text(q.get(), 1, table.c_str(), -1, SQLITE_TRANSIENT);
+      int step_rc;
+      while ((step_rc = sqlite3_step(q.get())) == SQLITE_ROW) have.insert(Text(q.get(), 0));
+      if (step_rc != SQLITE_DONE) Fail("reading the schema");
+      if (have.empty()) Refuse("is an SQLite database without skein's '" + table + "' table");
+      for (const std::string& c : columns) {
+        if (have.count(c) == 0) {
+          Refuse("is an SQLite database whose '" + table + "' table has no column '" + c + "'");
+        }
+      }
+    }
+  }
+
+  std::map<std::string, std::string> ReadMeta() const {
+    internal::Statement q = Prepare("SELECT key, value FROM meta");
+    std::map<std::string, std::string> out;
+    int rc;
+    while ((rc = sqlite3_step(q.get())) == SQLITE_ROW) out[Text(q.get(), 0)] = Text(q.get(), 1);
+    if (rc != SQLITE_DONE) Fail("reading meta");
+    return out;
+  }
+
+  template <class Fn>
+  void ForEachState(Fn&& fn) const {
+    internal::Statement q = Prepare(
+        "SELECT step, agent, x, y, z, vx, vy, vz, ux, uy, uz, internal_delay, source_time_ns, "
+        "received_ns FROM states ORDER BY step, agent");
+    sqlite3_stmt* s = q.get();
+    int rc;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+      StoredState row;
+      row.step = sqlite3_column_int64(s, 0);
+      row.agent_id = sqlite3_column_int(s, 1);
+      if (!IsNull(s, 2)) {
+        core::AgentState xi;
+        for (int a = 0; a < 3; ++a) xi.pos[a] = sqlite3_column_double(s, 2 + a);
+        for (int a = 0; a < 3; ++a) xi.vel[a] = sqlite3_column_double(s, 5 + a);
+        row.state = xi;
+      }
+      if (!IsNull(s, 8)) {
+        core::Vec3 u;
+        for (int a = 0; a < 3; ++a) u[a] = sqlite3_column_double(s, 8 + a);
+        row.input = u;
+      }
+      if (!IsNull(s, 11)) row.internal_delay = sqlite3_column_int(s, 11);
+      row.source_time_ns = sqlite3_column_int64(s, 12);
+      row.received_ns = sqlite3_column_int64(s, 13);
+      fn(row);
+    }
+    if (rc != SQLITE_DONE) Fail("reading states");
+  }
+
+  template <class Fn>
+  void ForEachLink(Fn&& fn) const {
+    internal::Statement q =
+        Prepare("SELECT step, i, j, alive, delay_ij, delay_ji FROM links ORDER BY step, i, j");
+    sqlite3_stmt* s = q.get();
+    int rc;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+      StoredLink row;
+      row.step = sqlite3_column_int64(s, 0);
+      row.i = sqlite3_column_int(s, 1);
+      row.j = sqlite3_column_int(s, 2);
+      row.alive = sqlite3_column_int(s, 3) != 0;
+      row.delay_ij = IsNull(s, 4) ? -1 : sqlite3_column_int(s, 4);
+      row.delay_ji = IsNull(s, 5) ? -1 : sqlite3_column_int(s, 5);
+      fn(row);
+    }
+    if (rc != SQLITE_DONE) Fail("reading links");
+  }
+
+ private:
+  static bool IsNull(sqlite3_stmt* s, int col) {
+    return sqlite3_column_type(s, col) == SQLITE_NULL;
+  }
+  static std::string Text(sqlite3_stmt* s, int col) {
+    const unsigned char* t = sqlite3_column_text(s, col);
+    return t == nullptr ? std::string()
+                        : std::string(reinterpret_cast<const char*>(t),
+                                      static_cast<std::size_t>(sqlite3_column_bytes(s, col)));
+  }
+
+  internal::Statement Prepare(const char* sql) const {
+    sqlite3_stmt* raw = nullptr;
+    if (sqlite3_prepare_v2(db_.get(), sql, -1, &raw, nullptr) != SQLITE_OK) {
+      sqlite3_finalize(raw);
+      // A file with the SQLite header but garbage pages fails here ("file is not a database").
+      Fail("not a readable skein recording");
+    }
+    return internal::Statement(raw);
+  }
+
+  [[noreturn]] void Refuse(const std::string& why) const {
+    throw RecorderError("cannot export '" + path_ + "': the file " + why +
+                        ", so it is not a skein recording (skein-ground --db writes one); it was "
+                        "left unchanged");
+  }
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw RecorderError("cannot export '" + path_ + "': " + what + ": " +
+                        (db_ ? sqlite3_errmsg(db_.get()) : "out of memory") +
+                        " (not a skein recording?); it was left unchanged");
+  }
+
+  std::string path_;
+  std::unique_ptr<sqlite3, internal::DbCloser> db_;
+};
 
 // Writes one step's recorded links in the scenario's edge order, then any others by (i, j).
 std::int64_t WriteLinkStep(const std::vector<core::Edge>& edges,
@@ -49,7 +207,7 @@ std::int64_t WriteLinkStep(const std::vector<core::Edge>& edges,
 }  // namespace
 
 ExportResult ExportRecording(const std::string& db_path, const std::string& out_dir) {
-  const Recorder rec(db_path, Recorder::OpenMode::kOpen);
+  const RecordingReader rec(db_path);
   const std::map<std::string, std::string> meta = rec.ReadMeta();
   const auto yaml = meta.find(meta_key::kScenarioYaml);
   if (yaml == meta.end()) {

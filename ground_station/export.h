@@ -24,7 +24,11 @@ struct ExportResult {
 /// state never arrived are left out; an input that never arrived is written as empty fields.
 /// Links follow the scenario's edge order and orientation (delays swapped if the recording has
 /// the link the other way round); links outside the base graph follow, ordered by (i, j).
-/// @throws RecorderError on database errors, config::ConfigError if the stored scenario does not
+/// The recording is opened read-only and never modified. A file that is not a skein recording
+/// (missing, empty, not SQLite, or SQLite without the meta/states/links tables and their columns)
+/// is refused before anything is written.
+/// @throws RecorderError for such a file and on database errors, config::ConfigError if the stored
+/// scenario does not
 ///   parse, std::runtime_error if the recording has no scenario or a file cannot be written.
 ExportResult ExportRecording(const std::string& db_path, const std::string& out_dir);
 

@@ -1,5 +1,6 @@
 #include "ground_station/ground_node.h"
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "ground_station/live_view.h"
 #include "ground_station/recorder.h"
 #include "ground_station/recording_session.h"
+#include "ground_station/resume.h"
 #include "ground_station/swarm_wait.h"
 #include "ground_station/uplink_run.h"
 #include "skein/cli/clock.h"
@@ -101,6 +103,8 @@ const char* EndName(End end) {
       return "timeout";
     case End::kInterrupted:
       return "interrupted";
+    case End::kAborted:
+      return "aborted";
   }
   return "?";
 }
@@ -121,8 +125,8 @@ int RunGround(const GroundOptions& o) {
   cli::SetLogName("ground");
   if (o.config_path.empty()) throw cli::UsageError("--config is required");
   core::SwarmSpec spec = config::LoadSwarmSpec(o.config_path);
-  if (o.steps) spec.steps = *o.steps;
-  const RunSettings run = ResolveRunSettings(o, spec);
+  if (o.steps) config::OverrideSteps(*o.steps, "--steps", &spec);
+  RunSettings run = ResolveRunSettings(o, spec);
   const cli::LoadedDds qos = cli::LoadDds(o.dds);
 
   // Crazyflies: the plan is checked and the fleet connected before anything is recorded or sent.
@@ -142,12 +146,45 @@ int RunGround(const GroundOptions& o) {
   }
 
   const std::time_t started = std::time(nullptr);
+  if (o.resume && o.db_path.empty()) throw cli::UsageError("--resume needs --db");
+  if (o.resume && uplink) {
+    throw cli::UsageError(
+        "--resume cannot fly Crazyflies (a flight in progress is not taken over)");
+  }
   const std::string db_path = o.db_path.empty() ? DefaultDbPath(spec.name, started) : o.db_path;
-  Recorder rec(db_path, Recorder::OpenMode::kCreate);
-  WriteMeta(o, spec, qos.source, started, &rec);
-  rec.RecordEvent(cli::NowRealtimeNs(), "start",
-                  std::string("skein-ground ") + std::string(cli::ModeName(o.mode)));
-  if (spec.deployment_plan) {
+  const bool resuming = o.resume && std::filesystem::exists(db_path);
+  Recorder rec(db_path, resuming ? Recorder::OpenMode::kOpen : Recorder::OpenMode::kCreate);
+  std::optional<ResumePoint> resumed;
+  if (resuming) {
+    try {
+      resumed = CheckResumable(
+          rec, {ReadFile(o.config_path), o.mode, spec.sigma_s, spec.tau_m(), cli::NowRealtimeNs()});
+    } catch (const ResumeRefused& e) {
+      spdlog::error("cannot resume: {}", e.what());
+      return cli::kExitFailure;
+    }
+    if (o.steps && *o.steps != resumed->steps) {
+      throw cli::UsageError("--steps " + std::to_string(*o.steps) + " differs from the " +
+                            std::to_string(resumed->steps) + " steps of the recorded mission");
+    }
+    spec.steps = resumed->steps;
+    run = ResolveRunSettings(o, spec);  // the realtime timeout follows the recorded step count
+    // The meta of the first run stays; the restart and the time nothing was recorded are events.
+    const std::int64_t now_ns = cli::NowRealtimeNs();
+    rec.RecordEvent(now_ns, "resume",
+                    "skein-ground restarted (run " + std::to_string(resumed->runs + 1) +
+                        "): recording mission revision " + std::to_string(resumed->revision) +
+                        " on from step " + std::to_string(resumed->last_step));
+    rec.RecordEvent(now_ns, "gap", DescribeGap(*resumed, now_ns));
+    rec.Commit();
+    spdlog::warn("resuming the recording {} (mission revision {}, last recorded step {})", db_path,
+                 resumed->revision, resumed->last_step);
+  } else {
+    WriteMeta(o, spec, qos.source, started, &rec);
+    rec.RecordEvent(cli::NowRealtimeNs(), "start",
+                    std::string("skein-ground ") + std::string(cli::ModeName(o.mode)));
+  }
+  if (spec.deployment_plan && !resuming) {
     // The targets O_i and their assignment, as the loader planned them for the mission.
     const std::string plan =
         core::PlanDeployment(*spec.deployment_plan, spec.num_agents, spec.sigma_s).Describe();
@@ -165,6 +202,12 @@ int RunGround(const GroundOptions& o) {
                         dds::MakeRecorderQos(qos.settings, dds::TopicKind::kState, timing));
   LinkReader links_in(participant, dds::kLinkStatusTopic,
                       dds::MakeRecorderQos(qos.settings, dds::TopicKind::kLinkStatus, timing));
+  // Lockstep: follow netem's clock, to stop (keeping the recording) when netem is gone or aborts.
+  std::optional<ClockReader> clock_in;
+  if (!run.realtime) {
+    clock_in.emplace(participant, dds::kClockTopic,
+                     dds::MakeReaderQos(qos.settings, dds::TopicKind::kClock, timing));
+  }
 
   WaitForSwarm(
       ExpectedMatches(run.expect_readers, spec.num_agents),
@@ -173,7 +216,7 @@ int RunGround(const GroundOptions& o) {
       },
       run.match_timeout_s);
 
-  if (uplink) {
+  if (uplink && !resuming) {
     rec.RecordEvent(cli::NowRealtimeNs(), "uplink", "take-off (" + o.uplink + ")");
     rec.Commit();
     if (!uplink->TakeOffAndPosition()) {
@@ -184,17 +227,23 @@ int RunGround(const GroundOptions& o) {
 
   // The revision increases from run to run (seconds since the epoch), so agents that kept an
   // older mission recognise this one as newer. The mission is durable: late agents get it too.
-  const auto revision = static_cast<std::uint32_t>(started);
+  // A resumed run publishes the recorded mission again, unchanged: the durable mission died with
+  // the previous ground station, and an agent restarting later must get the one being flown.
+  const auto revision = resumed ? resumed->revision : static_cast<std::uint32_t>(started);
   const std::int64_t start_time_ns =
-      run.realtime ? cli::NowRealtimeNs() + cli::SecondsToNs(run.start_delay_s) : 0;
+      resumed        ? resumed->start_time_ns
+      : run.realtime ? cli::NowRealtimeNs() + cli::SecondsToNs(run.start_delay_s)
+                     : 0;
   if (!mission_out.Write(dds::MakeMission(spec, revision, start_time_ns))) {
     throw std::runtime_error("cannot publish the mission");
   }
-  rec.SetMeta(meta_key::kMissionRevision, std::to_string(revision));
-  rec.SetMeta(meta_key::kMissionStartTimeNs, std::to_string(start_time_ns));
-  rec.RecordEvent(
-      cli::NowRealtimeNs(), "mission",
-      "revision " + std::to_string(revision) + ", start_time_ns " + std::to_string(start_time_ns));
+  if (!resumed) {
+    rec.SetMeta(meta_key::kMissionRevision, std::to_string(revision));
+    rec.SetMeta(meta_key::kMissionStartTimeNs, std::to_string(start_time_ns));
+    rec.RecordEvent(cli::NowRealtimeNs(), "mission",
+                    "revision " + std::to_string(revision) + ", start_time_ns " +
+                        std::to_string(start_time_ns));
+  }
   rec.Commit();
   spdlog::info(
       "published mission revision {} ({}, {} agents, {} steps, DDS domain {}{}); recording to {}",
@@ -203,11 +252,28 @@ int RunGround(const GroundOptions& o) {
 
   LiveView live(spec, run.step_timeout_s, cli::NowMonotonicS());
   RecordingSession session(spec, &rec, &live);
+  session.set_mission_revision(revision);
+  if (resumed) {
+    // The summary covers the whole mission: what the previous runs recorded counts too.
+    const double now_s = cli::NowMonotonicS();
+    rec.ForEachState([&](const StoredState& s) {
+      if (!s.state) return;
+      live.AddState(s.agent_id, s.step, *s.state, s.step >= spec.steps, now_s);
+      session.MarkSeen(s.agent_id);
+    });
+  }
   if (uplink) {
     session.set_state_observer([&](const dds::StateReport& s) { uplink->OnState(s); });
     uplink->Start(start_time_ns);
   }
-  const End end = Receive(run.timeout_s, &session, &live, &rec, &states_in, &links_in);
+  std::optional<dds::LockstepWatch> watch;
+  if (clock_in) {
+    watch.emplace(cli::SecondsToNs(o.netem_timeout_s.value_or(
+                      dds::DefaultNetemTimeoutS(qos.settings.lease_duration_s))),
+                  cli::NowMonotonicNs());
+  }
+  const End end = Receive(run.timeout_s, &session, &live, &rec, &states_in, &links_in,
+                          {clock_in ? &*clock_in : nullptr, watch ? &*watch : nullptr});
   std::optional<UplinkReport> uplink_report;
   if (uplink) {
     uplink_report = uplink->Finish();
@@ -223,9 +289,13 @@ int RunGround(const GroundOptions& o) {
   const auto unfinished = live.unfinished_agents();
   const auto lost = end == End::kFinished ? live.lost_agents(cli::NowMonotonicS())
                                           : decltype(live.lost_agents(0.0)){};
+  const std::int64_t steps_recorded = live.steps_closed();  // before Finish closes the rest
   const core::SimulationSummary summary = live.Finish();
   rec.RecordEvent(now_ns, EndName(end),
-                  end == End::kFinished ? live.StatusLine() : JoinAgents(unfinished));
+                  end == End::kFinished ? live.StatusLine()
+                  : end == End::kAborted
+                      ? watch->reason() + "; not finished: " + JoinAgents(unfinished)
+                      : JoinAgents(unfinished));
   if (!lost.empty()) rec.RecordEvent(now_ns, "lost", JoinAgents(lost));
   rec.Commit();
   spdlog::info("{}", live.StatusLine());
@@ -237,8 +307,10 @@ int RunGround(const GroundOptions& o) {
                             {"lost_agents", Ids(lost)},
                             {"unfinished_agents", Ids(unfinished)},
                             {"end", EndName(end)},
+                            {"resumed", resumed.has_value()},
                             {"recording", db_path}};
     if (uplink_report) stats["uplink"] = UplinkRun::ReportToJson(*uplink_report);
+    if (end == End::kAborted) stats["abort_reason"] = watch->reason();
     cli::WriteJsonFile(o.stats_json, stats);
   }
   if (uplink_report) {
@@ -251,6 +323,11 @@ int RunGround(const GroundOptions& o) {
     spdlog::warn("interrupted; not finished: {}; recording kept in {}", JoinAgents(unfinished),
                  db_path);
     return cli::kExitInterrupted;
+  }
+  if (end == End::kAborted) {
+    spdlog::error("{}; stopped after {} steps recorded; recording kept in {}", watch->reason(),
+                  steps_recorded, db_path);
+    return cli::kExitFailure;
   }
   if (end == End::kTimeout) {
     spdlog::error(

@@ -5,7 +5,7 @@ namespace skein::ground {
 void AddGroundOptions(CLI::App& app, GroundOptions* o) {
   cli::AddConfigOption(app, &o->config_path);
   cli::AddDdsOptions(app, &o->dds);
-  app.add_option("--db", o->db_path, "SQLite recording to create (must not exist)")
+  app.add_option("--db", o->db_path, "SQLite recording to create (must not exist, unless --resume)")
       ->type_name("FILE")
       ->default_str("skein_<scenario>_<UTC time>.db");
   cli::AddModeOption(app, &o->mode);
@@ -49,6 +49,15 @@ void AddGroundOptions(CLI::App& app, GroundOptions* o) {
       ->check(CLI::IsMember({"stream", "upload"}));
   app.add_option("--fit-error", o->fit_error_m, "upload: maximum poly4d fit error [m]")
       ->capture_default_str()
+      ->check(cli::Positive());
+  app.add_flag("--resume", o->resume,
+               "if --db exists, go on recording the unfinished mission in it and publish that same "
+               "mission again (for a supervised restart, e.g. systemd Restart=on-failure); "
+               "otherwise create it");
+  app.add_option("--netem-timeout", o->netem_timeout_s,
+                 "lockstep: stop (exit 1, the recording kept) when netem, the clock, has shown no "
+                 "sign of life for this many seconds")
+      ->default_str("the QoS lease_duration + 5")
       ->check(cli::Positive());
 }
 

@@ -29,6 +29,10 @@ struct GroundOptions {
   std::string crazyflies_path;    ///< fleet file: fly Crazyflies (realtime); empty: none
   std::string uplink = "stream";  ///< stream | upload
   double fit_error_m = 0.01;      ///< upload: poly4d fit bound
+  /// --db may exist: go on recording the unfinished mission in it (a restart by systemd)
+  bool resume = false;
+  /// lockstep: stop (exit 1) when netem shows no sign of life this long; nullopt: lease + 5 s
+  std::optional<double> netem_timeout_s;
 };
 
 /// Realtime default timeout: start delay + mission duration + this margin [s].

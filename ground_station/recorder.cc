@@ -168,7 +168,7 @@ void Recorder::RecordState(const StateSample& in, double sigma_s) {
   sqlite3_bind_int64(s, 10, in.source_time_ns);
   sqlite3_bind_int64(s, 11, in.received_ns);
   StepDone(s, "insert into states");
-  if (in.step < 1) return;  // the step-0 state carries no input
+  if (in.step < 1 || !in.has_input) return;  // a step-0 or rejoin state carries no input
   s = put_input_.get();
   const std::int64_t row = in.step - 1;
   sqlite3_bind_int64(s, 1, row);
@@ -258,6 +258,16 @@ void Recorder::ForEachLink(const std::function<void(const StoredLink&)>& fn) con
     fn(row);
   }
   if (rc != SQLITE_DONE) Fail("reading links");
+}
+
+void Recorder::ForEachEvent(const std::function<void(const StoredEvent&)>& fn) const {
+  internal::Statement q = Prepare("SELECT t_ns, kind, detail FROM events ORDER BY rowid");
+  sqlite3_stmt* s = q.get();
+  int rc;
+  while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+    fn(StoredEvent{sqlite3_column_int64(s, 0), ColumnText(s, 1), ColumnText(s, 2)});
+  }
+  if (rc != SQLITE_DONE) Fail("reading events");
 }
 
 std::string Recorder::CheckIntegrity() const {

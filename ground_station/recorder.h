@@ -68,6 +68,16 @@ struct StateSample {
   int internal_delay = -1;          ///< tau_ii(step - 1) [steps]; ignored at step 0
   std::int64_t source_time_ns = 0;  ///< the agent's CLOCK_REALTIME when it produced the state
   std::int64_t received_ns = 0;     ///< reception time [ns]
+  /// False for a state that no control step produced (a step-0 state, or the first state of an
+  /// agent that rejoined mid-mission): its input half is not stored, so row step - 1 keeps its own.
+  bool has_input = true;
+};
+
+/// One row of the events table, as read back.
+struct StoredEvent {
+  std::int64_t t_ns = 0;
+  std::string kind;
+  std::string detail;
 };
 
 /// One row of the states table, as read back.
@@ -139,6 +149,8 @@ class Recorder {
   void ForEachState(const std::function<void(const StoredState&)>& fn) const;
   /// Rows ordered by (step, i, j).
   void ForEachLink(const std::function<void(const StoredLink&)>& fn) const;
+  /// Rows in the order they were recorded.
+  void ForEachEvent(const std::function<void(const StoredEvent&)>& fn) const;
   /// PRAGMA integrity_check: "ok" for a sound database.
   std::string CheckIntegrity() const;
 

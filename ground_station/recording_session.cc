@@ -21,7 +21,11 @@ constexpr double kDrainGraceS = 1.0;   // after the mission, for the last steps'
 }  // namespace
 
 RecordingSession::RecordingSession(const core::SwarmSpec& spec, Recorder* rec, LiveView* live)
-    : spec_(spec), rec_(rec), live_(live), seen_(static_cast<std::size_t>(spec.num_agents)) {}
+    : spec_(spec),
+      limits_(core::SampleLimitsFor(spec)),
+      rec_(rec),
+      live_(live),
+      seen_(static_cast<std::size_t>(spec.num_agents)) {}
 
 void RecordingSession::LogRejection(core::SampleVerdict v, std::int64_t now_ns,
                                     const std::string& what) {
@@ -33,12 +37,16 @@ void RecordingSession::LogRejection(core::SampleVerdict v, std::int64_t now_ns,
 void RecordingSession::OnState(std::string_view writer, const dds::StateReport& s,
                                std::int64_t received_ns, double now_s) {
   const std::int64_t now_ns = cli::NowRealtimeNs();
-  const core::SampleVerdict v = CheckRecordedState(spec_.num_agents, spec_.steps, writer, s);
+  core::SampleVerdict v = CheckRecordedState(limits_, spec_.steps, writer, s);
+  const bool other_mission =
+      v == core::SampleVerdict::kAccepted && revision_ && s.revision != *revision_;
+  if (other_mission) v = core::SampleVerdict::kStale;
   live_->AddVerdict(v);
   if (v != core::SampleVerdict::kAccepted) {
     LogRejection(v, now_ns,
                  "state of agent " + std::to_string(s.agent_id) + " step " +
-                     std::to_string(s.step) + " from '" + std::string(writer) + "'");
+                     std::to_string(s.step) + " from '" + std::string(writer) + "'" +
+                     (other_mission ? " of mission revision " + std::to_string(s.revision) : ""));
     return;
   }
   StateSample sample;
@@ -49,6 +57,7 @@ void RecordingSession::OnState(std::string_view writer, const dds::StateReport& 
   sample.internal_delay = s.internal_delay;
   sample.source_time_ns = s.source_time_ns;
   sample.received_ns = received_ns != 0 ? received_ns : now_ns;
+  sample.has_input = (s.flags & dds::kStateInitial) == 0;
   rec_->RecordState(sample, spec_.sigma_s);
   live_->AddState(s.agent_id, s.step, s.state, (s.flags & dds::kStateFinished) != 0, now_s);
   if (observer_) observer_(s);
@@ -57,6 +66,12 @@ void RecordingSession::OnState(std::string_view writer, const dds::StateReport& 
     rec_->RecordEvent(
         now_ns, "agent_seen",
         "agent " + std::to_string(s.agent_id) + " first state at step " + std::to_string(s.step));
+  }
+}
+
+void RecordingSession::MarkSeen(int agent_id) {
+  if (agent_id >= 1 && agent_id <= spec_.num_agents) {
+    seen_[static_cast<std::size_t>(agent_id - 1)] = true;
   }
 }
 
@@ -79,7 +94,7 @@ void RecordingSession::OnLinks(std::string_view writer, const dds::LinkStatusRep
 }
 
 End Receive(double timeout_s, RecordingSession* session, LiveView* live, Recorder* rec,
-            StateReader* states, LinkReader* links) {
+            StateReader* states, LinkReader* links, ClockWatch clock) {
   const double t0 = cli::NowMonotonicS();
   double last_status = t0, last_commit = t0;
   std::optional<double> over_at;
@@ -108,6 +123,17 @@ End Receive(double timeout_s, RecordingSession* session, LiveView* live, Recorde
       }
     }
     if (timeout_s > 0.0 && now - t0 >= timeout_s) return End::kTimeout;
+    if (clock.watch != nullptr) {
+      const std::int64_t now_ns = cli::NowMonotonicNs();
+      clock.clock->TakeEach([&](const dds::Received<msg::ClockTick>& c) {
+        clock.watch->OnTick(c.writer, dds::FromMsg(c.data), now_ns);
+      });
+      clock.watch->OnMatched(clock.clock->matched(), now_ns);
+      if (clock.watch->Check(now_ns)) {
+        rec->Commit();  // keep everything received so far
+        return End::kAborted;
+      }
+    }
   }
   return End::kInterrupted;
 }

@@ -8,10 +8,8 @@
 
 namespace skein::ground {
 
-core::SampleVerdict CheckRecordedState(int num_agents, std::int64_t num_steps,
+core::SampleVerdict CheckRecordedState(core::SampleLimits limits, std::int64_t num_steps,
                                        std::string_view writer, const dds::StateReport& s) {
-  core::SampleLimits limits;
-  limits.num_agents = num_agents;
   // "stale" then means a step below 0: every step of the mission may be recorded.
   limits.tau_m =
       static_cast<int>(std::min<std::int64_t>(num_steps, std::numeric_limits<int>::max()));

@@ -12,7 +12,8 @@
 namespace skein::ground {
 
 /// The recorder keeps every step, so only negative and future steps are out of time.
-core::SampleVerdict CheckRecordedState(int num_agents, std::int64_t num_steps,
+/// `limits`: the scenario's (core::SampleLimitsFor); their tau_m is replaced by num_steps.
+core::SampleVerdict CheckRecordedState(core::SampleLimits limits, std::int64_t num_steps,
                                        std::string_view writer, const dds::StateReport& s);
 
 core::SampleVerdict CheckRecordedLinks(int num_agents, std::int64_t num_steps,

@@ -1,11 +1,18 @@
 #include "netem/netem_node.h"
 
+#include <unistd.h>
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cstdio>
 #include <optional>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
+#include <fmt/ranges.h>
+
+#include "netem/control_plane.h"
 #include "netem/link_sequencer.h"
 #include "netem/reconfiguration.h"
 #include "netem/relay_schedule.h"
@@ -28,6 +35,8 @@ namespace skein::netem {
 namespace {
 
 using StateReader = dds::Reader<msg::AgentStatePubSubType, msg::AgentState>;
+using ChangeReader = dds::Reader<msg::NetemChangePubSubType, msg::NetemChange>;
+using ChangeWriter = dds::Writer<msg::NetemChangePubSubType, msg::NetemChange>;
 using ConfigReader = dds::Reader<msg::NetemConfigPubSubType, msg::NetemConfig>;
 using ConfigWriter = dds::Writer<msg::NetemConfigPubSubType, msg::NetemConfig>;
 using SampleWriter = dds::Writer<msg::LinkSamplePubSubType, msg::LinkSample>;
@@ -40,8 +49,15 @@ constexpr double kFinishedAnnounceS = 0.1;  // lockstep: period of the final "fi
 constexpr int kFinishedAnnouncements = 5;
 constexpr std::int64_t kMaxIdleWaitNs = 2 * cli::kNsPerMs;  // realtime: poll at least this often
 constexpr std::int64_t kProgressSteps = 500;
+constexpr const char* kSetParticipantName = "skein_netem_ctl";  // a change authority
 
 bool ChangesNetwork(const config::NetemChange& c) { return c.p || c.tau_max_steps || c.links; }
+
+// A change admitted and waiting for its step, with who sent it.
+struct PendingChange {
+  dds::NetemChangeReport report;
+  std::string requester;
+};
 
 }  // namespace
 
@@ -55,26 +71,32 @@ class NetemNode::Impl {
         relay_(sequencer_.topology(), kRelayHistorySteps),
         source_times_(spec.num_agents, kRelayHistorySteps),
         live_(static_cast<std::size_t>(spec.num_agents), 1),
+        admission_(spec.num_agents),
         timing_(dds::MakeQosTiming(spec, realtime_)),
         participant_(settings, dds::kNetemParticipantName),
         state_in_(participant_, dds::kStateTopic,
                   dds::MakeReaderQos(settings, dds::TopicKind::kState, timing_)),
         mission_in_(participant_, dds::kMissionTopic,
                     dds::MakeReaderQos(settings, dds::TopicKind::kMission, timing_)),
-        config_in_(participant_, dds::kNetemConfigTopic,
-                   dds::MakeReaderQos(settings, dds::TopicKind::kNetemConfig, timing_)),
+        change_in_(participant_, dds::kNetemChangeTopic,
+                   dds::MakeReaderQos(settings, dds::TopicKind::kNetemChange, timing_)),
+        config_out_(participant_, dds::kNetemConfigTopic,
+                    dds::MakeWriterQos(settings, dds::TopicKind::kNetemConfig, timing_)),
         sample_out_(participant_, dds::kLinkSampleTopic,
                     dds::MakeWriterQos(settings, dds::TopicKind::kLinkSample, timing_)),
         status_out_(participant_, dds::kLinkStatusTopic,
                     dds::MakeWriterQos(settings, dds::TopicKind::kLinkStatus, timing_)),
         clock_out_(participant_, dds::kClockTopic,
                    dds::MakeWriterQos(settings, dds::TopicKind::kClock, timing_)),
-        rejection_log_(core::kNumSampleVerdicts) {
+        rejection_log_(core::kNumSampleVerdicts),
+        change_log_(kNumChangeRejections) {
     if (spec.tau_m() > kRelayHistorySteps) {
       throw std::invalid_argument("netem keeps at most " + std::to_string(kRelayHistorySteps) +
                                   " steps of history; tau_m is " + std::to_string(spec.tau_m()));
     }
-    limits_.num_agents = spec.num_agents;
+    // The scenario's own bounds (a state it can reach is never "out of range"); tau_m is netem's
+    // history, since it relays late states up to that age.
+    limits_ = core::SampleLimitsFor(spec);
     limits_.tau_m = kRelayHistorySteps;
     fresh_.reserve(static_cast<std::size_t>(spec.num_agents) * 4);
   }
@@ -87,6 +109,13 @@ class NetemNode::Impl {
                      ? fmt::format("Bernoulli p = {}", spec.link.p)
                      : std::string("Gilbert-Elliott"),
                  spec.tau_m(), spec.seed, cli::ModeName(opt_.mode));
+    spdlog::info("accepting states within |x| <= {} m, |v| <= {} m/s; changes on {} from {}",
+                 limits_.max_abs_position_m, limits_.max_abs_velocity_mps, dds::kNetemChangeTopic,
+                 fmt::join(kChangeAuthorities, " and "));
+    dds::NetemConfigReport startup = RunningConfig(network_);
+    startup.applied = true;
+    startup.reason = "start-up configuration of " + opt_.config_path;
+    PublishConfig(std::move(startup));
     const std::optional<dds::MissionInfo> mission =
         dds::WaitForMission(mission_in_, &network_.spec, opt_.startup_timeout_s);
     if (!mission) return cli::StopRequested() ? cli::kExitOk : cli::kExitFailure;
@@ -101,11 +130,12 @@ class NetemNode::Impl {
   void Absorb(std::int64_t newest_allowed) {
     fresh_.clear();
     if (realtime_ && mission_.start_time_ns > 0) {
-      // Realtime: the bound is the clock step after the take (+2, as in RunRealtime), so a stall
-      // between the caller's clock read and the take cannot make a fresh state look "future".
-      const std::int64_t period = cli::SecondsToNs(network_.spec.sigma_s);
+      // Realtime: the bound is the clock step after the take, so a stall between the caller's
+      // clock read and the take cannot make a fresh state look "future"; never below step 0,
+      // whose states are published before the mission starts.
       newest_allowed =
-          std::max(newest_allowed, (cli::NowRealtimeNs() - mission_.start_time_ns) / period + 2);
+          std::max(newest_allowed, NewestAllowedStep(cli::NowRealtimeNs(), mission_.start_time_ns,
+                                                     cli::SecondsToNs(network_.spec.sigma_s)));
     }
     state_in_.TakeEach([&](const dds::Received<msg::AgentState>& r) {
       const dds::StateReport s = dds::FromMsg(r.data);
@@ -118,6 +148,11 @@ class NetemNode::Impl {
       relay_.Put(j, s.step, s.state);
       source_times_.Put(j, s.step, s.source_time_ns);
       fresh_.emplace_back(j, s.step);
+      if (liveness_ && liveness_->Heard(j, cli::NowMonotonicNs())) {
+        revived_.push_back(j + 1);
+        spdlog::warn("agent {} is back (a fresh state of step {}): live again, relaying it", j + 1,
+                     s.step);
+      }
     });
   }
 
@@ -129,35 +164,78 @@ class NetemNode::Impl {
                       core::VerdictName(v), verdicts_.rejected());
   }
 
-  // Applies the runtime changes due at `step`, atomically each.
+  // Admits the change requests that arrived, then applies those due at `step`, atomically each;
+  // every request is answered on skein/netem_config (a re-delivery excepted).
   void ApplyChanges(std::int64_t step) {
-    config_in_.TakeEach([&](const dds::Received<msg::NetemConfig>& c) {
-      try {
-        pending_.push_back(dds::FromMsg(c.data));
-      } catch (const std::invalid_argument& e) {
-        ++changes_rejected_;
-        spdlog::error("rejected a change from '{}': {}", c.writer, e.what());
+    change_in_.TakeEach([&](const dds::Received<msg::NetemChange>& c) {
+      Admission a = admission_.Admit(c.writer, c.data);
+      if (!a.change) {
+        RejectChange(a.rejection, c.data.revision(), std::string(c.writer), step, a.reason);
+        return;
       }
+      spdlog::info("change revision {} from '{}' admitted; due at step {}", a.change->revision,
+                   c.writer, std::max(step, a.change->change.apply_at_step));
+      pending_.push_back({std::move(*a.change), std::string(c.writer)});
     });
     for (auto it = pending_.begin(); it != pending_.end();) {
-      if (it->change.apply_at_step > step) {
+      if (it->report.change.apply_at_step > step) {
         ++it;
         continue;
       }
-      const ReconfigurationResult r = ApplyNetemChange(it->change, kRelayHistorySteps, &network_);
-      if (r.applied) {
-        if (ChangesNetwork(it->change)) {
+      const config::NetemChange& change = it->report.change;
+      const NetworkSettings before = network_;
+      ReconfigurationResult r = ApplyNetemChange(change, &network_);
+      if (r.applied && ChangesNetwork(change)) {
+        try {
           sequencer_.Rebuild(network_.spec, step);
           relay_.Rebind(sequencer_.topology());
+        } catch (const std::invalid_argument& e) {  // validated already; never half-applied
+          network_ = before;
+          r = {false, "", e.what()};
         }
+      }
+      if (r.applied) {
         ++changes_applied_;
-        spdlog::info("step {}: applied change revision {}: {}", step, it->revision, r.description);
+        spdlog::info("step {}: applied change revision {} from '{}': {}", step, it->report.revision,
+                     it->requester, r.description);
+        dds::NetemConfigReport answer = RunningConfig(network_);
+        answer.revision = it->report.revision;
+        answer.requester = it->requester;
+        answer.applied = true;
+        answer.reason = r.description;
+        answer.step = step;
+        PublishConfig(std::move(answer));
       } else {
-        ++changes_rejected_;
-        spdlog::error("step {}: rejected change revision {}: {}", step, it->revision, r.refusal);
+        RejectChange(ChangeRejection::kInvalid, it->report.revision, it->requester, step,
+                     r.refusal);
       }
       it = pending_.erase(it);
     }
+  }
+
+  // Counts, logs (throttled per reason) and answers a refused change; the running config stays.
+  void RejectChange(ChangeRejection why, std::uint32_t revision, const std::string& requester,
+                    std::int64_t step, const std::string& reason) {
+    const auto k = static_cast<std::size_t>(why);
+    ++change_rejections_[k];
+    ++changes_rejected_;
+    cli::LogThrottled(change_log_[k], cli::LogLevel::warn,
+                      "step {}: refused change revision {} from '{}' ({}): {} ({} {} so far)", step,
+                      revision, requester.empty() ? "?" : requester, RejectionName(why), reason,
+                      change_rejections_[k], RejectionName(why));
+    if (why == ChangeRejection::kDuplicate) return;  // answered the first time
+    dds::NetemConfigReport answer = RunningConfig(network_);
+    answer.revision = revision;
+    answer.requester = requester;
+    answer.applied = false;
+    answer.reason = std::string(RejectionName(why)) + ": " + reason;
+    answer.step = step;
+    PublishConfig(std::move(answer));
+  }
+
+  void PublishConfig(dds::NetemConfigReport report) {
+    config_out_.Write(dds::ToMsg(report));
+    last_config_ = std::move(report);
   }
 
   // Publishes one link sample; a refusal is counted and logged by the writer.
@@ -243,6 +321,18 @@ class NetemNode::Impl {
       }
     }
     NoteThroughput(start);
+    if (!abort_reason_.empty()) {
+      // Every process stops on this tick (exit 1); repeated, in case one is missed.
+      dds::ClockTickReport abort;
+      abort.step = steps_done_;
+      abort.abort_reason = abort_reason_;
+      for (int k = 0; k < kFinishedAnnouncements; ++k) {
+        clock_out_.Write(dds::ToMsg(abort));
+        cli::SleepForSeconds(kFinishedAnnounceS);
+      }
+      spdlog::error("{}", abort_reason_);
+      return cli::kExitFailure;
+    }
     dds::ClockTickReport done;
     done.step = mission_.num_steps;
     done.finished = true;
@@ -256,7 +346,8 @@ class NetemNode::Impl {
     return cli::kExitOk;
   }
 
-  // Waits until every live agent has published `step`; a silent agent is presumed dead.
+  // Waits until every agent has published `step`. Lockstep cannot go on without one: an agent
+  // silent for --agent-timeout aborts the mission (abort_reason_).
   bool WaitForStep(std::int64_t step, const msg::ClockTick& tick) {
     const int n = network_.spec.num_agents;
     const std::int64_t since = cli::NowMonotonicNs();
@@ -272,15 +363,12 @@ class NetemNode::Impl {
         last_tick = now;
       }
       if (now - since > cli::SecondsToNs(opt_.agent_timeout_s)) {
+        std::vector<int> silent;
         for (int j = 0; j < n; ++j) {
-          if (live_[j] && !relay_.Has(j, step)) {
-            live_[j] = 0;
-            presumed_dead_.push_back(j + 1);
-            spdlog::warn("agent {} silent for {} s at step {}: presumed dead, its links are down",
-                         j + 1, opt_.agent_timeout_s, step);
-          }
+          if (live_[j] && !relay_.Has(j, step)) silent.push_back(j + 1);
         }
-        return std::any_of(live_.begin(), live_.end(), [](std::uint8_t l) { return l != 0; });
+        abort_reason_ = LockstepAbortReason(silent, opt_.agent_timeout_s, step);
+        return false;
       }
       state_in_.Wait(std::chrono::milliseconds(20));
     }
@@ -300,7 +388,22 @@ class NetemNode::Impl {
         mission_.start_time_ns + (mission_.num_steps + network_.spec.tau_m() + 4) * period;
     std::vector<core::NetworkRealization> drawn(kDrawnSteps);  // ring, by step % kDrawnSteps
     for (core::NetworkRealization& r : drawn) sequencer_.Prepare(&r);
-    std::int64_t next_draw = 0;
+    // A netem (re)started mid-mission carries on from the clock's step: the draws are by absolute
+    // step, so the earlier ones are not needed (and their link status is long recorded).
+    const std::int64_t first_draw =
+        std::max<std::int64_t>(0, (cli::NowRealtimeNs() - mission_.start_time_ns) / period);
+    std::int64_t next_draw = first_draw;
+    if (first_draw > 0) {
+      spdlog::warn("the mission started {:.1f} s ago: resuming the relay at step {}",
+                   cli::NsToSeconds(cli::NowRealtimeNs() - mission_.start_time_ns), first_draw);
+    }
+    // Nobody is dead before the mission has started and --dead-after has passed; and never
+    // within 3 periods, a silence that is normal at a long sigma.
+    const double dead_after_s = std::max(opt_.dead_after_s, 3 * network_.spec.sigma_s);
+    liveness_.emplace(n, cli::SecondsToNs(dead_after_s),
+                      cli::NowMonotonicNs() +
+                          std::max<std::int64_t>(0, mission_.start_time_ns - cli::NowRealtimeNs()));
+    std::vector<int> died;
     // Each directed channel holds at most tau_m + 1 samples in flight.
     RelayQueue queue(2 * network_.spec.edges.size() *
                      static_cast<std::size_t>(network_.spec.tau_m() + 2));
@@ -312,18 +415,31 @@ class NetemNode::Impl {
         ApplyChanges(next_draw);
         core::NetworkRealization& r = drawn[static_cast<std::size_t>(next_draw % kDrawnSteps)];
         sequencer_.Draw(next_draw, &r);
+        // A dead agent's links are down, in what is relayed and in what is recorded.
+        if (!liveness_->all_live()) MaskDeadAgents(sequencer_.topology(), liveness_->live(), &r);
         PublishLinkStatus(r);
       }
     };
     while (!cli::StopRequested() && cli::NowRealtimeNs() < end_rt) {
       const std::int64_t clock_step = (cli::NowRealtimeNs() - mission_.start_time_ns) / period;
+      // After the last step the agents are done, not dead.
+      if (clock_step < mission_.num_steps) liveness_->Update(cli::NowMonotonicNs(), &died);
+      for (const int j : died) {
+        presumed_dead_.push_back(j + 1);
+        spdlog::warn(
+            "agent {} sent no state for {} s (--dead-after): declared dead at step {}, "
+            "its links are down",
+            j + 1, dead_after_s, std::max(next_draw, clock_step));
+      }
+      died.clear();
       draw_to(clock_step);
       Absorb(clock_step + 2);
       const ScheduleParams params{network_.spec.sigma_s, network_.drop_above_s,
                                   opt_.continuous_delay, network_.spec.seed, network_.spec.tau_m()};
       for (const auto& [j, s] : fresh_) {
         draw_to(s);
-        if (s < 0 || s < next_draw - kDrawnSteps || !live_[j]) continue;  // draws gone
+        if (s < first_draw || s < next_draw - kDrawnSteps) continue;  // draws gone
+        if (!liveness_->live()[static_cast<std::size_t>(j)]) continue;
         core::AgentState state;
         relay_.Get(j, s, &state);
         dropped_over_t_m_ += static_cast<std::uint64_t>(ScheduleDeliveries(
@@ -349,6 +465,14 @@ class NetemNode::Impl {
     return cli::kExitOk;
   }
 
+  nlohmann::json ChangeRejectionsJson() const {
+    nlohmann::json j = nlohmann::json::object();
+    for (int k = 0; k < kNumChangeRejections; ++k) {
+      j[std::string(RejectionName(static_cast<ChangeRejection>(k)))] = change_rejections_[k];
+    }
+    return j;
+  }
+
   // Samples relayed per second since the monotonic time `start_ns`.
   void NoteThroughput(std::int64_t start_ns) {
     const double elapsed_s = cli::NsToSeconds(cli::NowMonotonicNs() - start_ns);
@@ -366,7 +490,19 @@ class NetemNode::Impl {
                         {"writes_refused", sample_out_.refused()},
                         {"changes_applied", changes_applied_},
                         {"changes_rejected", changes_rejected_},
-                        {"presumed_dead", presumed_dead_}};
+                        {"change_rejections", ChangeRejectionsJson()},
+                        {"presumed_dead", presumed_dead_},
+                        {"revived", revived_},
+                        {"aborted", abort_reason_},
+                        {"sample_limits",
+                         {{"max_abs_position_m", limits_.max_abs_position_m},
+                          {"max_abs_velocity_mps", limits_.max_abs_velocity_mps}}}};
+    if (last_config_) {
+      s["running_config"] = {{"revision", last_config_->revision},
+                             {"p", last_config_->p ? nlohmann::json(*last_config_->p) : nullptr},
+                             {"t_m_s", last_config_->t_m_s},
+                             {"links", last_config_->links.size()}};
+    }
     if (realtime_) {
       s["hold_lateness_p50_us"] = hold_lateness_.Percentile(0.5) / 1e3;
       s["hold_lateness_p99_us"] = hold_lateness_.Percentile(0.99) / 1e3;
@@ -380,23 +516,30 @@ class NetemNode::Impl {
   LinkSequencer sequencer_;
   core::LinkRelay relay_;
   SourceTimes source_times_;
-  std::vector<std::uint8_t> live_;
+  std::vector<std::uint8_t> live_;  // lockstep: every agent (a silent one aborts the mission)
+  ChangeAdmission admission_;
+  std::optional<Liveness> liveness_;  // realtime
   dds::QosTiming timing_;
   dds::Participant participant_;
   StateReader state_in_;
   dds::MissionReader mission_in_;
-  ConfigReader config_in_;
+  ChangeReader change_in_;
+  ConfigWriter config_out_;
   SampleWriter sample_out_;
   StatusWriter status_out_;
   ClockWriter clock_out_;
   msg::LinkStatus status_msg_;
   dds::MissionInfo mission_;
-  std::vector<dds::NetemChangeReport> pending_;
+  std::vector<PendingChange> pending_;
+  std::optional<dds::NetemConfigReport> last_config_;
   std::vector<std::pair<int, std::int64_t>> fresh_;
   core::SampleLimits limits_;
   core::SampleCounters verdicts_;
   std::vector<cli::LogThrottle> rejection_log_;  // per verdict
-  std::vector<int> presumed_dead_;
+  std::vector<cli::LogThrottle> change_log_;     // per ChangeRejection
+  std::array<std::uint64_t, kNumChangeRejections> change_rejections_{};
+  std::vector<int> presumed_dead_, revived_;  // realtime, ids in order
+  std::string abort_reason_;                  // lockstep: non-empty once aborted
   std::uint64_t relayed_ = 0, dropped_over_t_m_ = 0, changes_applied_ = 0, changes_rejected_ = 0;
   std::int64_t steps_done_ = 0;
   double throughput_ = 0.0;
@@ -419,24 +562,69 @@ int RunNetem(const NetemOptions& options) {
   return node.Run();
 }
 
+std::uint32_t NewRevision() {
+  // Unique per request (the seconds since the epoch were not: two sets in one second collided):
+  // 32 random bits from the OS, mixed with the time and pid; never 0 (the start-up answer).
+  std::random_device os;
+  std::uint64_t x = (static_cast<std::uint64_t>(os()) << 32) ^ os() ^
+                    static_cast<std::uint64_t>(cli::NowRealtimeNs()) ^
+                    (static_cast<std::uint64_t>(::getpid()) << 16);
+  x ^= x >> 33;
+  x *= 0xff51afd7ed558ccdULL;
+  x ^= x >> 33;
+  const auto r = static_cast<std::uint32_t>(x);
+  return r == 0 ? 1 : r;
+}
+
 int PublishChange(const SetOptions& options, const cli::DdsOptions& dds_options) {
   cli::SetLogName("netem set");
-  const dds::NetemChangeReport change{
-      static_cast<std::uint32_t>(cli::NowRealtimeNs() / cli::kNsPerS),
-      config::LoadNetemChange(options.change_path)};
+  const dds::NetemChangeReport change{NewRevision(), config::LoadNetemChange(options.change_path)};
   const cli::LoadedDds dds = cli::LoadDds(dds_options);
   cli::InstallStopHandlers();
-  dds::Participant participant(dds.settings, "skein_netem_ctl");
-  ConfigWriter out(participant, dds::kNetemConfigTopic,
-                   dds::MakeWriterQos(dds.settings, dds::TopicKind::kNetemConfig, {}));
-  if (!cli::PollUntil([&] { return out.matched() > 0; },
+  dds::Participant participant(dds.settings, kSetParticipantName);
+  ChangeWriter out(participant, dds::kNetemChangeTopic,
+                   dds::MakeWriterQos(dds.settings, dds::TopicKind::kNetemChange, {}));
+  ConfigReader answers(participant, dds::kNetemConfigTopic,
+                       dds::MakeReaderQos(dds.settings, dds::TopicKind::kNetemConfig, {}));
+  // Both ways matched before writing, so that the answer cannot be missed.
+  if (!cli::PollUntil([&] { return out.matched() > 0 && answers.matched() > 0; },
                       cli::NowMonotonicNs() + cli::SecondsToNs(options.match_timeout_s))) {
-    spdlog::error("no running netem found on DDS domain {}", dds.settings.domain_id);
+    spdlog::error("no running netem found on DDS domain {} within {} s", dds.settings.domain_id,
+                  options.match_timeout_s);
     return cli::kExitFailure;
   }
   out.Write(dds::ToMsg(change));
-  cli::SleepForSeconds(0.5);  // let reliable delivery finish
-  spdlog::info("change published (revision {})", change.revision);
+  spdlog::info("change published (revision {}); waiting for netem's answer", change.revision);
+  std::optional<dds::NetemConfigReport> answer;
+  const std::int64_t deadline = cli::NowMonotonicNs() + cli::SecondsToNs(options.answer_timeout_s);
+  while (!answer && !cli::StopRequested() && cli::NowMonotonicNs() < deadline) {
+    answers.Wait(std::chrono::milliseconds(50));
+    answers.TakeEach([&](const dds::Received<msg::NetemConfig>& r) {
+      // Only netem answers; an answer to another request (or the durable last one) is not ours.
+      if (r.writer != dds::kNetemParticipantName || r.data.revision() != change.revision) return;
+      try {
+        answer = dds::FromMsg(r.data);
+      } catch (const std::invalid_argument& e) {
+        spdlog::error("netem's answer to revision {} is malformed: {}", change.revision, e.what());
+      }
+    });
+  }
+  if (!answer) {
+    if (cli::StopRequested()) return cli::kExitInterrupted;
+    spdlog::error(
+        "netem did not answer revision {} within {} s (--answer-timeout); it answers at the step "
+        "the change applies at (apply_at_step {})",
+        change.revision, options.answer_timeout_s, change.change.apply_at_step);
+    return cli::kExitFailure;
+  }
+  if (!answer->applied) {
+    spdlog::error("netem refused revision {}: {}", change.revision, answer->reason);
+    return cli::kExitFailure;
+  }
+  std::printf("revision %u applied at step %lld: %s\n", change.revision,
+              static_cast<long long>(answer->step), answer->reason.c_str());
+  std::fflush(stdout);
+  spdlog::info("revision {} applied at step {}: {}", change.revision, answer->step, answer->reason);
   return cli::kExitOk;
 }
 

@@ -13,7 +13,14 @@ void AddNetemOptions(CLI::App& app, NetemOptions* o) {
       ->capture_default_str()
       ->check(cli::Positive());
   app.add_option("--agent-timeout", o->agent_timeout_s,
-                 "lockstep: seconds of silence before an agent is presumed dead")
+                 "lockstep: seconds an agent may stay silent at a step; then netem aborts the "
+                 "mission (a ClockTick with abort_reason) and exits 1")
+      ->capture_default_str()
+      ->check(cli::Positive());
+  app.add_option("--dead-after", o->dead_after_s,
+                 "realtime: seconds without a fresh state (at least 3 sigma) before an agent is "
+                 "declared dead (its links down, in the relay and in skein/link_status) until its "
+                 "next state")
       ->capture_default_str()
       ->check(cli::Positive());
   cli::AddRtPriorityOption(app, &o->rt_priority, "relay loop");
@@ -23,10 +30,16 @@ void AddNetemOptions(CLI::App& app, NetemOptions* o) {
 CLI::App* AddSetCommand(CLI::App& app, SetOptions* o) {
   CLI::App* set = app.add_subcommand(
       "set",
-      "publish a runtime change (p, t_m, tau_max, links; config/README.md) to a running "
-      "netem and exit");
+      "send a runtime change (p, t_m, tau_max, links; config/README.md) to the running netem, "
+      "as skein_netem_ctl on skein/netem_change, and wait for its answer: exit 0 once applied "
+      "(\"applied at step S\"), 1 if refused (netem's reason), not found or not answered");
   set->add_option("change", o->change_path, "the change YAML")->required();
   set->add_option("--match-timeout", o->match_timeout_s, "seconds to look for a running netem")
+      ->capture_default_str()
+      ->check(cli::Positive());
+  set->add_option("--answer-timeout", o->answer_timeout_s,
+                  "seconds to wait for netem's answer (it answers at the step the change applies "
+                  "at: raise this for a distant apply_at_step)")
       ->capture_default_str()
       ->check(cli::Positive());
   set->fallthrough();

@@ -16,7 +16,8 @@ struct NetemOptions {
   cli::RunMode mode = cli::RunMode::kLockstep;
   bool continuous_delay = false;    ///< realtime: delay uniform in [0, t_m] seconds, not steps
   double startup_timeout_s = 60.0;  ///< wait for the mission and every agent's first state
-  double agent_timeout_s = 3.0;     ///< lockstep: a live agent silent this long is presumed dead
+  double agent_timeout_s = 5.0;     ///< lockstep: an agent silent this long aborts the mission
+  double dead_after_s = 1.0;        ///< realtime: an agent silent this long is declared dead
   int rt_priority = 0;              ///< realtime: SCHED_FIFO priority of the relay loop
   std::string stats_json;
 };
@@ -24,7 +25,8 @@ struct NetemOptions {
 /// `skein-netem set CHANGE`: publish a runtime change to the running netem.
 struct SetOptions {
   std::string change_path;
-  double match_timeout_s = 10.0;  ///< how long to look for a running netem
+  double match_timeout_s = 10.0;   ///< how long to look for a running netem
+  double answer_timeout_s = 30.0;  ///< how long to wait for netem's answer
 };
 
 /// The whole command line: a run, or the `set` subcommand.

@@ -1,19 +1,22 @@
 #pragma once
 /// @file
-/// netem's runtime reconfiguration: a change (skein-netem set) applied to the scenario netem runs.
-/// Atomic: a change that does not fit leaves everything as it was.
+/// netem's runtime reconfiguration: a change (skein-netem set, skein/netem_change) applied to the
+/// scenario netem runs. Atomic: a change that does not fit leaves everything as it was.
 
+#include <optional>
 #include <string>
 
 #include "skein/config/netem_change.h"
 #include "skein/core/swarm_spec.h"
+#include "skein/dds/reports.h"
 
 namespace skein::netem {
 
 /// What netem runs and may change at run time.
 struct NetworkSettings {
-  core::SwarmSpec spec;  ///< links, link model, delay laws
-  double drop_above_s;   ///< samples delayed beyond this are dropped (t_m)
+  core::SwarmSpec spec;                ///< links, link model, delay laws
+  double drop_above_s;                 ///< samples delayed beyond this are dropped (t_m)
+  std::optional<int> tau_max_steps{};  ///< the uniform delay law set by a change, if any
 };
 
 struct ReconfigurationResult {
@@ -23,11 +26,15 @@ struct ReconfigurationResult {
 };
 
 /// Applies `change` to `*settings`: p makes the links Bernoulli(p); tau_max makes every internal
-/// and channel delay uniform on {0..tau_max} (capped at `max_tau_steps`, netem's history, and said
-/// so) with t_m = tau_max sigma; t_m sets the drop bound; links replace the base graph (and its
-/// per-link delay overrides). Refused, with nothing changed: p outside [0, 1], a negative or
-/// non-finite t_m, a negative tau_max, links that are not a simple graph on the swarm's agents.
-ReconfigurationResult ApplyNetemChange(const config::NetemChange& change, int max_tau_steps,
+/// and channel delay uniform on {0..tau_max} with t_m = tau_max sigma; t_m sets the drop bound;
+/// links replace the base graph (and its per-link delay overrides). Refused, with nothing changed,
+/// when config::ValidateNetemChange refuses it for this swarm (the one set of rules: out-of-range
+/// values are refused, never capped).
+ReconfigurationResult ApplyNetemChange(const config::NetemChange& change,
                                        NetworkSettings* settings);
+
+/// The running configuration of `settings`, as netem publishes it on skein/netem_config (the
+/// answer fields are left for the caller).
+dds::NetemConfigReport RunningConfig(const NetworkSettings& settings);
 
 }  // namespace skein::netem

@@ -34,7 +34,7 @@ void AddSimOptions(CLI::App& app, SimOptions* o) {
 
 int RunSim(const SimOptions& o, std::ostream& out) {
   core::SwarmSpec spec = config::LoadSwarmSpec(o.config_path);
-  if (o.steps) spec.steps = *o.steps;
+  if (o.steps) config::OverrideSteps(*o.steps, "--steps", &spec);
   if (o.seed) spec.seed = *o.seed;
   if (o.compensate) spec.delay_compensated = true;
 

@@ -10,6 +10,7 @@ Modules, one concept each:
   recording   read-only queries on the ground station's SQLite recording
   swarm       run a whole swarm and return a result with exit codes, summary and stats
   tools       one-shot commands: export CSVs, skein-sim, fastdds shm clean
+  pki         the DDS Security PKI of a run: where it is, and skein-pki to complete it
 """
 from .commands import LaunchError
 from .scenario import Scenario, ScenarioError, load_scenario

@@ -9,7 +9,7 @@ import sys
 import time
 from typing import Callable, Dict, Optional, Sequence
 
-from . import commands, fleet, recording, tools
+from . import commands, fleet, pki, recording, tools
 from .layout import RunLayout
 from .scenario import Scenario, load_scenario
 from .supervisor import DEFAULT_GRACE_S, ChildEnd, Interrupted, Supervisor, format_summary
@@ -228,6 +228,10 @@ def run_swarm(options, actions=(), on_poll=None, log=_stderr):
     layout = RunLayout(options.out)
     argvs = swarm_commands(options, scenario, layout)
     layout.prepare()
+    # DDS Security: the PKI must hold every identity of the run (made on first use).
+    config = os.path.abspath(options.config)
+    pki.ensure_pki(options.build, os.path.abspath(options.qos) if options.qos else default_qos(config),
+                   scenario.num_agents, log)
     if options.clean_shm:
         tools.clean_shm()
     log(f"{scenario.num_agents} agents, mode {options.mode}{', no netem' if options.no_netem else ''}; "

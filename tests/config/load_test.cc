@@ -612,9 +612,11 @@ TEST(TopologyInScenario, BadRandomRegularRefused) {
   ExpectError(WithTopology(18, "{kind: random_regular, degree: 16}"),
               R"(^scenario\.yaml:3:11: topology: random_regular: no perfect matching without a )"
               R"(repeated edge in 100000 shuffles)");
-  ExpectError(
-      WithTopology(10000, "{kind: complete}"),
-      R"(^scenario\.yaml:3:11: topology: complete: num_agents must be <= 8192, got 10000$)");
+  // The complete generator's own cap (8192) equals the loader's num_agents limit, which comes
+  // first.
+  ExpectError(WithTopology(10000, "{kind: complete}"),
+              R"(^scenario\.yaml:1:13: num_agents: must be <= 8192, got 10000 \(the largest )"
+              R"(swarm skein supports\)$)");
 }
 
 TEST(BadInput, YamlSyntaxError) {

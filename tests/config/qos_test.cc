@@ -3,6 +3,7 @@
 
 #include "skein/config/qos.h"
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -45,6 +46,8 @@ void ExpectSameQos(const DdsSettings& s, const DdsSettings& expected) {
   EXPECT_EQ(s.deadline_factor, expected.deadline_factor);
   EXPECT_EQ(s.lifespan_s, expected.lifespan_s);
   EXPECT_EQ(s.profiles_file, expected.profiles_file);
+  EXPECT_EQ(s.security.enabled, expected.security.enabled);
+  EXPECT_EQ(s.security.pki_dir, expected.security.pki_dir);
   ExpectSameTopic(s.state, expected.state, "state");
   ExpectSameTopic(s.link_sample, expected.link_sample, "link_sample");
   ExpectSameTopic(s.link_status, expected.link_status, "link_status");
@@ -150,7 +153,66 @@ TEST(ShippedQos, DiscoveryServerFile) {
   ExpectSameQos(s, LoadShipped("qos.yaml"));
 }
 
+// DDS Security is on in every shipped file, with the PKI in its default place (so $SKEIN_PKI_DIR
+// can move it).
+TEST(ShippedQos, EveryFileIsSecured) {
+  for (const char* file : {"qos.yaml", "qos_udp.yaml", "qos_discovery_server.yaml"}) {
+    const DdsSettings s = LoadShipped(file);
+    EXPECT_TRUE(s.security.enabled) << file;
+    EXPECT_EQ(s.security.pki_dir, "") << file;
+  }
+  EXPECT_TRUE(DdsSettings().security.enabled);
+}
+
 // ---- Good input --------------------------------------------------------------------------------
+
+TEST(ParseDdsSettings, SecurityOnOffAndMap) {
+  EXPECT_FALSE(ParseDdsSettings("security: off\n", kSource).security.enabled);
+  EXPECT_FALSE(ParseDdsSettings("security: false\n", kSource).security.enabled);
+  EXPECT_TRUE(ParseDdsSettings("security: on\n", kSource).security.enabled);
+  EXPECT_FALSE(ParseDdsSettings("security: {enabled: false}\n", kSource).security.enabled);
+  const DdsSettings s = ParseDdsSettings("security: {pki_dir: /opt/pki}\n", kSource);
+  EXPECT_TRUE(s.security.enabled);
+  EXPECT_EQ(s.security.pki_dir, "/opt/pki");
+  EXPECT_EQ(s.security.identity, "");  // not a YAML key
+}
+
+TEST(DefaultPkiDir, EnvironmentThenXdgThenHome) {
+  const auto keep = [](const char* name) {
+    std::optional<std::string> value;
+    if (const char* v = std::getenv(name)) value = v;
+    return value;
+  };
+  const auto pki = keep("SKEIN_PKI_DIR"), xdg = keep("XDG_DATA_HOME"), home = keep("HOME");
+  setenv("SKEIN_PKI_DIR", "/a/pki", 1);
+  setenv("XDG_DATA_HOME", "/xdg", 1);
+  setenv("HOME", "/home/u", 1);
+  EXPECT_EQ(DefaultPkiDir(), "/a/pki");
+  unsetenv("SKEIN_PKI_DIR");
+  EXPECT_EQ(DefaultPkiDir(), "/xdg/skein/pki");
+  setenv("XDG_DATA_HOME", "", 1);
+  EXPECT_EQ(DefaultPkiDir(), "/home/u/.local/share/skein/pki");
+  const auto restore = [](const char* name, const std::optional<std::string>& v) {
+    if (v) {
+      setenv(name, v->c_str(), 1);
+    } else {
+      unsetenv(name);
+    }
+  };
+  restore("SKEIN_PKI_DIR", pki);
+  restore("XDG_DATA_HOME", xdg);
+  restore("HOME", home);
+}
+
+TEST_F(QosFiles, PkiDirIsResolvedNextToTheQosFileAndMustNotBeAFile) {
+  const std::string qos = Write("qos.yaml", "security: {enabled: true, pki_dir: keys}\n");
+  EXPECT_EQ(std::filesystem::path(LoadDdsSettings(qos).security.pki_dir), dir_ / "keys");
+  const std::string file = Write("not_a_dir", "x\n");
+  const ConfigError e = LoadError(Write("bad.yaml", "security:\n  pki_dir: " + file + "\n"));
+  EXPECT_EQ(e.key_path(), "security.pki_dir");
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_TRUE(std::regex_search(e.reason(), std::regex("is a file, not a directory$"))) << e.what();
+}
 
 TEST(ParseDdsSettings, EmptyDocumentGivesDefaults) {
   const DdsSettings defaults;
@@ -228,6 +290,16 @@ TEST(BadQos, UnknownKey) {
   ExpectError("topics:\n  status: {}\n",
               R"(^qos\.yaml:2:3: topics\.status: unknown key 'status' \(allowed: state, )"
               R"(link_sample, link_status, mission, clock, netem_config\)$)");
+}
+
+TEST(BadQos, BadSecurity) {
+  ExpectError("security: {enable: true}\n",
+              R"(^qos\.yaml:1:12: security\.enable: unknown key 'enable' \(allowed: enabled, )"
+              R"(pki_dir\)$)");
+  ExpectError("security: maybe\n", R"(^qos\.yaml:1:11: security: expected true or false, )");
+  ExpectError("security: [on]\n",
+              R"(^qos\.yaml:1:11: security: expected on, off or a map \{enabled, pki_dir\}, )");
+  ExpectError("security: {enabled: 1}\n", R"(^qos\.yaml:1:21: security\.enabled: expected true )");
 }
 
 TEST(BadQos, DuplicateKey) {

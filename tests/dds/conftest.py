@@ -1,12 +1,19 @@
-"""Fixtures for the real-process DDS tests: the build dir (SKEIN_BUILD_DIR, else build/), one DDS
+"""Fixtures for the real-process DDS tests: the build dir (SKEIN_BUILD_DIR, else build/), a DDS
+Security PKI for the whole session (`pki`, automatic: skein-pki into <build>/pki, and SKEIN_PKI_DIR
+pointing at it, so every process, the launcher's and a test's own, finds its certificate), one DDS
 domain per test, and `swarm`, which runs a whole swarm with the skein_launch package into the test's
 tmp dir and fails the test, with every process's end, unless the run went well."""
 import os
+import subprocess
 
 import pytest
 
 from swarm_checks import QOS, repo_path
-from skein_launch import SwarmOptions, commands, run_swarm
+from skein_launch import SwarmOptions, commands, pki as launch_pki, run_swarm
+
+# Identities the session's PKI starts with; a swarm with more agents gets them from the launcher.
+PKI_AGENTS = 16
+PKI_TIMEOUT_S = 600
 
 # One DDS domain per test, so that what one test leaves behind cannot disturb the next.
 DOMAINS = {
@@ -21,6 +28,9 @@ DOMAINS = {
     "test_uplink::test_the_circle_is_streamed_and_tracked": 80,
     "test_uplink::test_an_uploaded_trajectory_is_flown": 81,
     "test_uplink::test_a_plan_outside_the_geofence_is_refused_before_anything_is_sent": 82,
+    "test_security::test_a_participant_without_credentials_reads_and_writes_nothing": 90,
+    "test_security::test_agent_3s_certificate_cannot_publish_as_agent_2": 91,
+    "test_security::test_spoof_checks_still_hold_with_security_off": 92,
 }
 
 
@@ -35,6 +45,18 @@ def build_dir():
     return build
 
 
+@pytest.fixture(scope="session", autouse=True)
+def pki(build_dir):
+    """The session's PKI directory (made or completed by skein-pki; also $SKEIN_PKI_DIR)."""
+    path = os.environ.get("SKEIN_PKI_DIR") or os.path.join(build_dir, "pki")
+    p = subprocess.run([launch_pki.script(build_dir), "--dir", path, "--agents", str(PKI_AGENTS), "--quiet"],
+                       stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=PKI_TIMEOUT_S)
+    if p.returncode != 0:
+        pytest.fail(f"skein-pki failed (exit {p.returncode}): {p.stderr}")
+    os.environ["SKEIN_PKI_DIR"] = path
+    return path
+
+
 @pytest.fixture
 def domain(request):
     key = f"{request.node.module.__name__}::{request.node.name}"
@@ -45,9 +67,11 @@ def domain(request):
 
 @pytest.fixture
 def swarm(build_dir, domain, tmp_path):
-    """run(config, name="swarm", actions=(), **SwarmOptions fields) -> SwarmResult, asserted ok."""
+    """run(config, name="swarm", actions=(), **SwarmOptions fields) -> SwarmResult, asserted ok. The QoS
+    file is config/qos.yaml (secured) unless qos= says otherwise."""
     def run(config, name="swarm", actions=(), **options):
-        result = run_swarm(SwarmOptions(config=config, build=build_dir, qos=QOS, domain=domain,
+        options.setdefault("qos", QOS)
+        result = run_swarm(SwarmOptions(config=config, build=build_dir, domain=domain,
                                         out=str(tmp_path / name), **options), actions=actions)
         if result.interrupted_by is not None:  # Ctrl-C or SIGTERM: end the session, not just this test
             pytest.exit(f"interrupted by signal {result.interrupted_by}", returncode=result.exit_code)

@@ -11,19 +11,21 @@ INJECT_S = 25
 LOG_BOUND_BYTES = 2 * 1024 * 1024
 # The participant name skein-agent <id> uses; an injector under that name impersonates the agent.
 AGENT_PARTICIPANT = "skein_agent_{}"
-# One peer lies about who it is (and sends NaN and unknown ids); one impersonates agent 2's
-# participant name but sends samples from the future, and NaN; one sends NaN as agent 3.
-HOSTILE = [  # kind, participant name, claimed agent id
-    ("all", "skein_inject", 2),
-    ("future", AGENT_PARTICIPANT.format(2), 2),
-    ("nan", AGENT_PARTICIPANT.format(3), 3),
+# The swarm is secured (DDS Security), so each peer presents a real agent's certificate: a
+# compromised agent. One (agent 3's certificate) lies about who it is, under a made-up participant
+# name, and sends NaN and unknown ids; one has agent 2's certificate and name but sends samples
+# from the future, and NaN; one sends NaN as agent 3. (test_security covers peers without one.)
+HOSTILE = [  # kind, participant name, certificate identity, claimed agent id
+    ("all", "skein_inject", AGENT_PARTICIPANT.format(3), 2),
+    ("future", AGENT_PARTICIPANT.format(2), AGENT_PARTICIPANT.format(2), 2),
+    ("nan", AGENT_PARTICIPANT.format(3), AGENT_PARTICIPANT.format(3), 3),
 ]
 VERDICTS = ("spoofed", "non_finite", "unknown_id", "future")
 
 
-def inject_argv(build, domain, kind, name, claim):
+def inject_argv(build, domain, kind, name, identity, claim):
     return [commands.binary(build, "inject"), "--qos", QOS, "--domain", str(domain), "--duration", str(INJECT_S),
-            "--kind", kind, "--name", name, "--claim", str(claim)]
+            "--kind", kind, "--name", name, "--identity", identity, "--claim", str(claim)]
 
 
 def test_bad_samples_are_rejected_and_never_used(swarm, build_dir, domain, tmp_path):
@@ -31,8 +33,8 @@ def test_bad_samples_are_rejected_and_never_used(swarm, build_dir, domain, tmp_p
     inject_logs = tmp_path / "inject"
     inject_logs.mkdir()
     with Supervisor() as hostile:
-        for kind, name, claim in HOSTILE:
-            hostile.start(f"inject_{kind}", inject_argv(build_dir, domain, kind, name, claim),
+        for kind, name, identity, claim in HOSTILE:
+            hostile.start(f"inject_{kind}", inject_argv(build_dir, domain, kind, name, identity, claim),
                           inject_logs / f"inject_{kind}.log")
         result = swarm(config, steps=STEPS)
     assert not [e.report() for e in hostile.ends().values() if e.failed]

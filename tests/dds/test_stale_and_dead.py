@@ -1,7 +1,7 @@
 """(1) Samples delayed beyond t_m are dropped and counted: in realtime, netem's delay law is widened
-at runtime (skein-netem set) past t_m. (2) An agent killed mid-run: netem presumes it dead, its
-neighbours stop using its samples, and the others still converge."""
-import yaml
+at runtime (skein-netem set) past t_m. (2) An agent killed mid-run in realtime: netem declares it
+dead, its neighbours stop using its samples, and the others still reach the formation. (In lockstep
+a dead agent now aborts the mission: tests/dds/test_netem_faults.py.)"""
 
 from skein_launch import commands, kill_action, start_action
 from swarm_checks import QOS, recorded_states, repo_path
@@ -11,10 +11,10 @@ AGENTS = range(1, 5)
 # netem must drop what it would hold beyond t_m. At 11 s netem's own drop bound is raised to 1 s,
 # so it now delivers samples older than the agents' t_m, and the agents must drop those themselves.
 CHANGES = [(5.0, "widen", "tau_max: 6\n"), (11.0, "unguard", "t_m: 1.0\n")]
-# (2) Kill agent 3 (kill -9) at step 500 of 2500 in lockstep, delay-compensated so that without the
-# kill the error would decay to zero: the survivors (now the path 4-1-2) must still converge.
-KILL_STEPS, KILL_AT = 2500, 500
-CONVERGED_M = 1e-3
+# (2) Kill agent 3 (kill -9) at step 150 of 600 in realtime (sigma = 0.05 s): the survivors (now
+# the path 4-1-2) must still reach the formation, as test_realtime.py's whole ring does.
+KILL_STEPS, KILL_AT = 600, 150
+RMS_BOUND_M = 0.1  # test_realtime.py's bound on the tail
 TAIL_STEPS = 100
 
 
@@ -36,27 +36,24 @@ def test_samples_older_than_t_m_are_dropped_and_counted(swarm, build_dir, domain
     assert sum(a["stale_drops"] for a in agents) > 0, "agents dropped held samples that aged past t_m"
 
 
-def test_the_survivors_of_a_killed_agent_converge(swarm, build_dir, tmp_path):
-    with open(repo_path("config", "paper_switching_tau2.yaml"), encoding="utf-8") as f:
-        scenario = yaml.safe_load(f)
-    scenario["delay_compensated"] = True
-    config = tmp_path / "kill.yaml"
-    config.write_text(yaml.safe_dump(scenario, sort_keys=False))
-    result = swarm(str(config), steps=KILL_STEPS, actions=[kill_action("agent_3", at_step=KILL_AT)])
+def test_the_survivors_of_a_killed_agent_converge(swarm, build_dir):
+    result = swarm(repo_path("tests", "data", "realtime_sigma005.yaml"), mode="realtime", steps=KILL_STEPS,
+                   actions=[kill_action("agent_3", at_step=KILL_AT)])
     assert result.ends["agent_3"].on_purpose
-    assert result.netem_stats["presumed_dead"] == [3], "netem noticed agent 3 died and took its links down"
+    assert 3 in result.netem_stats["presumed_dead"], "netem noticed agent 3 died and took its links down"
     assert 3 in result.ground_stats["lost_agents"]
 
     rows = recorded_states(build_dir, result)
     last = max(int(r["step"]) for r in rows)
-    assert last >= KILL_STEPS - TAIL_STEPS, "the survivors flew on"
+    assert last >= KILL_STEPS - 10, "the survivors flew on"
     last3 = max((int(r["step"]) for r in rows if r["agent"] == "3"), default=-1)
-    assert 0 <= last3 < last - 1000, f"agent 3 died mid-run (its last recorded step is {last3})"
+    assert 0 <= last3 < KILL_AT + 50, f"agent 3 died mid-run (its last recorded step is {last3})"
     tail = [r for r in rows if int(r["step"]) > last - TAIL_STEPS and r["agent"] in ("1", "2", "4")]
-    err = max((float(r["ex"]) ** 2 + float(r["ey"]) ** 2 + float(r["ez"]) ** 2) ** 0.5 for r in tail)
-    assert err < CONVERGED_M, "agents 1, 2 and 4 converge without agent 3"
+    squares = [float(r["ex"]) ** 2 + float(r["ey"]) ** 2 + float(r["ez"]) ** 2 for r in tail]
+    rms = (sum(squares) / len(squares)) ** 0.5
+    assert rms < RMS_BOUND_M, f"agents 1, 2 and 4 reach the formation without agent 3 (tail RMS {rms} m)"
 
     for i in (2, 4):  # ring 1-2-3-4-1: agent 3's neighbours; agent 1 is their other one
         used = result.agent_stats[i]["neighbour_steps"]  # {neighbour: steps at which its sample was used}
-        assert used["3"] < last - 1000, f"agent {i} saw its link to agent 3 go down: {used}"
+        assert used["3"] < KILL_AT + 50, f"agent {i} saw its link to agent 3 go down: {used}"
         assert used["3"] < used["1"], f"agent {i} kept using agent 1's samples: {used}"

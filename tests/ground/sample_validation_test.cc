@@ -11,6 +11,12 @@ namespace {
 
 using core::SampleVerdict;
 
+core::SampleLimits Four() {
+  core::SampleLimits l;
+  l.num_agents = 4;
+  return l;
+}
+
 dds::StateReport State(int id, std::int64_t step) {
   dds::StateReport s;
   s.agent_id = id;
@@ -20,23 +26,27 @@ dds::StateReport State(int id, std::int64_t step) {
 }
 
 TEST(CheckRecordedStateTest, IdentityAndSteps) {
-  EXPECT_EQ(CheckRecordedState(4, 100, "skein_agent_2", State(2, 0)), SampleVerdict::kAccepted);
+  EXPECT_EQ(CheckRecordedState(Four(), 100, "skein_agent_2", State(2, 0)),
+            SampleVerdict::kAccepted);
   // Every step of the mission, the final state (step = num_steps) included, however old.
-  EXPECT_EQ(CheckRecordedState(4, 100, "skein_agent_2", State(2, 100)), SampleVerdict::kAccepted);
-  EXPECT_EQ(CheckRecordedState(4, 100, "skein_agent_2", State(2, 101)), SampleVerdict::kFuture);
-  EXPECT_EQ(CheckRecordedState(4, 100, "skein_agent_2", State(2, -1)), SampleVerdict::kStale);
-  EXPECT_EQ(CheckRecordedState(4, 100, "skein_agent_3", State(2, 5)), SampleVerdict::kSpoofed);
-  EXPECT_EQ(CheckRecordedState(4, 100, "skein_inject", State(2, 5)), SampleVerdict::kSpoofed);
-  EXPECT_EQ(CheckRecordedState(4, 100, "", State(2, 5)), SampleVerdict::kSpoofed);
-  EXPECT_EQ(CheckRecordedState(4, 100, "skein_agent_5", State(5, 5)), SampleVerdict::kUnknownId);
+  EXPECT_EQ(CheckRecordedState(Four(), 100, "skein_agent_2", State(2, 100)),
+            SampleVerdict::kAccepted);
+  EXPECT_EQ(CheckRecordedState(Four(), 100, "skein_agent_2", State(2, 101)),
+            SampleVerdict::kFuture);
+  EXPECT_EQ(CheckRecordedState(Four(), 100, "skein_agent_2", State(2, -1)), SampleVerdict::kStale);
+  EXPECT_EQ(CheckRecordedState(Four(), 100, "skein_agent_3", State(2, 5)), SampleVerdict::kSpoofed);
+  EXPECT_EQ(CheckRecordedState(Four(), 100, "skein_inject", State(2, 5)), SampleVerdict::kSpoofed);
+  EXPECT_EQ(CheckRecordedState(Four(), 100, "", State(2, 5)), SampleVerdict::kSpoofed);
+  EXPECT_EQ(CheckRecordedState(Four(), 100, "skein_agent_5", State(5, 5)),
+            SampleVerdict::kUnknownId);
   dds::StateReport nan = State(2, 5);
   nan.state.pos[2] = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(CheckRecordedState(4, 100, "skein_agent_2", nan), SampleVerdict::kNonFinite);
+  EXPECT_EQ(CheckRecordedState(Four(), 100, "skein_agent_2", nan), SampleVerdict::kNonFinite);
 }
 
 TEST(CheckRecordedStateTest, HugeStepCountsDoNotOverflow) {
   const std::int64_t steps = std::numeric_limits<std::int64_t>::max() / 2;
-  EXPECT_EQ(CheckRecordedState(4, steps, "skein_agent_1", State(1, steps)),
+  EXPECT_EQ(CheckRecordedState(Four(), steps, "skein_agent_1", State(1, steps)),
             SampleVerdict::kAccepted);
 }
 

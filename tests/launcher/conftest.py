@@ -1,5 +1,7 @@
 """Fixtures for the launcher's unit tests: the skein_launch package on sys.path, a fake build dir
-whose skein-agent, skein-netem and skein-ground are fake_skein.py, and a small scenario."""
+whose skein-agent, skein-netem and skein-ground are fake_skein.py, a small scenario, and a DDS
+Security PKI dir of the session's own (SKEIN_PKI_DIR), so that the launcher's skein-pki run never
+touches the user's ~/.local/share/skein/pki."""
 import os
 import stat
 import sys
@@ -13,6 +15,13 @@ sys.path.insert(0, os.path.join(REPO, "ground_station"))
 from skein_launch import commands  # noqa: E402
 
 FAKE_ROLES = ("agent", "netem", "ground")
+
+
+@pytest.fixture(scope="session", autouse=True)
+def pki_dir(tmp_path_factory):
+    path = str(tmp_path_factory.mktemp("pki"))
+    os.environ["SKEIN_PKI_DIR"] = path
+    return path
 
 
 @pytest.fixture

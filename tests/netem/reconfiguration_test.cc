@@ -1,4 +1,5 @@
-// netem's runtime reconfiguration: each kind of change, the cap, and refusals that change nothing.
+// netem's runtime reconfiguration: each kind of change, out-of-range values refused (never
+// capped), and refusals that change nothing and leave later changes working.
 #include "netem/reconfiguration.h"
 
 #include <gtest/gtest.h>
@@ -17,7 +18,7 @@ class ReconfigurationTest : public ::testing::Test {
             config::LoadSwarmSpec(std::string(SKEIN_CONFIG_DIR) + "/paper_switching_tau2.yaml"),
             0.4} {}
   ReconfigurationResult Apply(const config::NetemChange& c) {
-    return ApplyNetemChange(c, 32, &settings_);
+    return ApplyNetemChange(c, &settings_);
   }
   void ExpectUnchanged() const {
     const NetworkSettings fresh{
@@ -40,7 +41,7 @@ TEST_F(ReconfigurationTest, LinkSurvival) {
   EXPECT_NE(r.description.find("p = 0.25"), std::string::npos) << r.description;
 }
 
-TEST_F(ReconfigurationTest, DelayLawAndItsCap) {
+TEST_F(ReconfigurationTest, DelayLawAndItsBound) {
   config::NetemChange c;
   c.tau_max_steps = 3;
   ASSERT_TRUE(Apply(c).applied);
@@ -48,11 +49,15 @@ TEST_F(ReconfigurationTest, DelayLawAndItsCap) {
   EXPECT_EQ(settings_.spec.delays.channel_default.kind, core::DelaySpec::Kind::kUniform);
   EXPECT_DOUBLE_EQ(settings_.spec.delays.t_m_s, 3 * 0.2);
   EXPECT_EQ(settings_.spec.tau_m(), 3);
+  EXPECT_EQ(RunningConfig(settings_).tau_max_steps, 3);
+  c.tau_max_steps = 32;  // netem's whole history
+  ASSERT_TRUE(Apply(c).applied);
+  // Beyond the history: refused, not capped (it was silently capped to 32).
   c.tau_max_steps = 1000;
   const ReconfigurationResult r = Apply(c);
-  ASSERT_TRUE(r.applied);
+  EXPECT_FALSE(r.applied);
+  EXPECT_NE(r.refusal.find("tau_max"), std::string::npos) << r.refusal;
   EXPECT_EQ(settings_.spec.tau_m(), 32);
-  EXPECT_NE(r.description.find("capped"), std::string::npos) << r.description;
 }
 
 TEST_F(ReconfigurationTest, DropBoundAndLinks) {
@@ -91,6 +96,22 @@ TEST_F(ReconfigurationTest, RefusalsChangeNothing) {
   c.links = std::vector<core::Edge>{{2, 2}};  // self-loop
   EXPECT_FALSE(Apply(c).applied);
   ExpectUnchanged();
+}
+
+// A refused link list must not stick: every later change was refused too, and the swarm stayed
+// partitioned.
+TEST_F(ReconfigurationTest, ARefusedChangeLeavesLaterChangesWorking) {
+  config::NetemChange bad;
+  bad.links = std::vector<core::Edge>{{0, 998}};
+  const ReconfigurationResult r = Apply(bad);
+  EXPECT_FALSE(r.applied);
+  EXPECT_NE(r.refusal.find("not in the swarm of 4"), std::string::npos) << r.refusal;
+  ExpectUnchanged();
+  config::NetemChange good;
+  good.p = 0.7;
+  EXPECT_TRUE(Apply(good).applied);
+  EXPECT_EQ(RunningConfig(settings_).p, 0.7);
+  EXPECT_EQ(RunningConfig(settings_).links.size(), 4u);
 }
 
 }  // namespace

@@ -57,8 +57,12 @@ using internal::Item;
 using internal::Join;
 using internal::Names;
 
-/// The upper bound on num_agents, so that a typo cannot allocate gigabytes.
-constexpr std::int64_t kMaxAgents = 100000;
+// The input limits (skein/core/swarm_spec.h, config/README.md "Limits"), named in messages.
+const std::string kPositionLimit = "positions are limited to " +
+                                   FormatDouble(core::kMaxCoordinateM) +
+                                   " m per component, config/README.md";
+const std::string kSpeedLimit =
+    "velocities are limited to " + FormatDouble(core::kMaxSpeedMps) + " m/s, config/README.md";
 
 double Norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
@@ -79,9 +83,16 @@ class Parser : private internal::Reader {
     if (auto item = Find(top, "name")) spec.name = String(*item);
     {
       const Item item = Require(top, "num_agents");
-      spec.num_agents = static_cast<int>(IntegerIn(item, 1, kMaxAgents));
+      spec.num_agents = static_cast<int>(
+          IntegerIn(item, 1, core::kMaxAgents, "the largest swarm skein supports"));
     }
-    spec.sigma_s = Positive(Require(top, "sigma"));
+    {
+      const Item item = Require(top, "sigma");
+      Positive(item);
+      spec.sigma_s = NumberIn(item, core::kMinSigmaS, core::kMaxSigmaS,
+                              "the time slot is limited to [" + FormatDouble(core::kMinSigmaS) +
+                                  ", " + FormatDouble(core::kMaxSigmaS) + "] s");
+    }
     if (auto item = Find(top, "gains")) ParseGains(*item, spec.gains);
     ParseGraph(top, spec);
     if (auto item = Find(top, "link_model")) ParseLinkModel(*item, spec.link);
@@ -91,18 +102,68 @@ class Parser : private internal::Reader {
     if (auto item = Find(top, "delay_compensated")) spec.delay_compensated = Bool(*item);
     if (auto item = Find(top, "initial")) ParseInitial(*item, spec.num_agents, spec.initial);
     if (auto item = Find(top, "seed")) spec.seed = Unsigned(*item);
-    if (auto item = Find(top, "steps")) {
-      spec.steps = IntegerIn(*item, 1, std::numeric_limits<std::int64_t>::max());
-    }
+    const std::optional<Item> steps = Find(top, "steps");
+    if (steps) spec.steps = IntegerIn(*steps, 1, core::kMaxSteps, "the limit on steps");
     if (auto item = Find(top, "divergence_threshold")) {
-      spec.divergence_threshold_m = Positive(*item);
+      Positive(*item);
+      spec.divergence_threshold_m =
+          NumberIn(*item, 0.0, core::kMaxDivergenceThresholdM, kPositionLimit);
     }
     // Last: the plan may take its start positions from `initial`.
     if (auto item = Find(top, "deployment_plan")) ParseDeploymentPlan(*item, top, spec);
+    // Without `steps` (the default 1000) the message still names the key, at the document.
+    CheckOutputSize(steps ? *steps : Item{top.node, "steps", top.mark}, spec);
     return spec;
   }
 
  private:
+  /// steps * OutputBytesPerStep within kMaxOutputBytes: the CSVs of skein-sim --out and the
+  /// ground station's recording grow by about that much per step.
+  void CheckOutputSize(const Item& where, const core::SwarmSpec& spec) const {
+    if (spec.steps <= core::MaxSteps(spec)) return;
+    const double bytes =
+        static_cast<double>(spec.steps) * static_cast<double>(core::OutputBytesPerStep(spec));
+    Fail(where, std::to_string(spec.steps) + " steps of " + std::to_string(spec.num_agents) +
+                    " agents and " + std::to_string(spec.edges.size()) +
+                    " links would write about " + FormatDouble(bytes / 1e9) + " GB of output (" +
+                    std::to_string(core::kStateRowBytes) + " bytes per agent and step, " +
+                    std::to_string(2 * core::kLinkRowBytes) + " per link and step); the cap is " +
+                    std::to_string(core::kMaxOutputBytes >> 30) + " GiB, so at most " +
+                    std::to_string(core::MaxSteps(spec)) + " steps for this swarm");
+  }
+
+  /// A position [x, y, z], each component within kMaxCoordinateM.
+  Vec3 Position(const Item& item) const {
+    return Bounded(item, core::kMaxCoordinateM, kPositionLimit);
+  }
+  /// A velocity [x, y, z], each component within kMaxSpeedMps.
+  Vec3 Velocity(const Item& item) const { return Bounded(item, core::kMaxSpeedMps, kSpeedLimit); }
+
+  Vec3 Bounded(const Item& item, double limit, const std::string& why) const {
+    const std::vector<Item> xs = Elements(item, "3 numbers [x, y, z]");
+    if (xs.size() != 3) {
+      Fail(item, "expected 3 numbers [x, y, z], found " + std::to_string(xs.size()));
+    }
+    return {NumberIn(xs[0], -limit, limit, why), NumberIn(xs[1], -limit, limit, why),
+            NumberIn(xs[2], -limit, limit, why)};
+  }
+
+  std::vector<Vec3> Positions(const Item& seq, int num_agents) const {
+    std::vector<Vec3> out;
+    for (const Item& item : PerAgent(seq, num_agents, "[x, y, z] vectors")) {
+      out.push_back(Position(item));
+    }
+    return out;
+  }
+
+  std::vector<Vec3> Velocities(const Item& seq, int num_agents) const {
+    std::vector<Vec3> out;
+    for (const Item& item : PerAgent(seq, num_agents, "[x, y, z] vectors")) {
+      out.push_back(Velocity(item));
+    }
+    return out;
+  }
+
   /// As Elements, with exactly one item per agent.
   std::vector<Item> PerAgent(const Item& seq, int num_agents, const std::string& what) const {
     std::vector<Item> out = Elements(seq, what);
@@ -139,20 +200,15 @@ class Parser : private internal::Reader {
     return {Number(xs[0]), Number(xs[1]), Number(xs[2])};
   }
 
-  std::vector<Vec3> Vectors(const Item& seq, int num_agents) const {
-    std::vector<Vec3> out;
-    for (const Item& item : PerAgent(seq, num_agents, "[x, y, z] vectors")) {
-      out.push_back(Vector3(item));
-    }
-    return out;
-  }
-
   // ---- Sections --------------------------------------------------------------------------------
 
   void ParseGains(const Item& map, core::Gains& gains) const {
     CheckKeys(map, {"k1", "k2"});
-    if (auto item = Find(map, "k1")) gains.k1 = Number(*item);
-    if (auto item = Find(map, "k2")) gains.k2 = Number(*item);
+    const std::string why = "gains are limited to +-" + FormatDouble(core::kMaxAbsGain);
+    if (auto item = Find(map, "k1"))
+      gains.k1 = NumberIn(*item, -core::kMaxAbsGain, core::kMaxAbsGain, why);
+    if (auto item = Find(map, "k2"))
+      gains.k2 = NumberIn(*item, -core::kMaxAbsGain, core::kMaxAbsGain, why);
   }
 
   /// The base graph: exactly one of `edges` (listed) and `topology` (generated).
@@ -183,8 +239,8 @@ class Parser : private internal::Reader {
     } else if (kind == "grid") {
       topology.kind = K::kGrid;
       CheckKeys(map, {"kind", "rows", "cols", "wrap"}, context);
-      topology.rows = Int(Require(map, "rows"), 1);
-      topology.cols = Int(Require(map, "cols"), 1);
+      topology.rows = Int(Require(map, "rows"), 1, core::kMaxAgents);
+      topology.cols = Int(Require(map, "cols"), 1, core::kMaxAgents);
       if (auto item = Find(map, "wrap")) topology.wrap = Bool(*item);
     } else {
       topology.kind = K::kRandomRegular;
@@ -265,7 +321,17 @@ class Parser : private internal::Reader {
 
   void ParseDelays(const Item& map, core::SwarmSpec& spec) const {
     CheckKeys(map, {"t_m", "internal", "channel"});
-    if (auto item = Find(map, "t_m")) spec.delays.t_m_s = NonNegative(*item);
+    if (auto item = Find(map, "t_m")) {
+      spec.delays.t_m_s = NonNegative(*item);
+      // Checked on the ratio, before any conversion to int: t_m = 1e300 once overflowed to 0.
+      const double ratio = std::ceil(spec.delays.t_m_s / spec.sigma_s - 1e-9);
+      if (ratio > core::kMaxTauMSteps) {
+        Fail(*item, "tau_m = ceil(t_m / sigma) = " + FormatDouble(ratio) + " steps exceeds " +
+                        std::to_string(core::kMaxTauMSteps) + ", the most netem keeps (t_m <= " +
+                        FormatDouble(core::kMaxTauMSteps * spec.sigma_s) +
+                        " s at sigma = " + FormatDouble(spec.sigma_s) + " s)");
+      }
+    }
     const int tau_m = spec.tau_m();
     if (auto internal = Find(map, "internal")) {
       CheckKeys(*internal, {"default", "per_agent"});
@@ -333,12 +399,22 @@ class Parser : private internal::Reader {
     if (kind == "circle_printed" || kind == "circle_consistent") {
       formation.kind = kind == "circle_printed" ? K::kCirclePrinted : K::kCircleConsistent;
       CheckKeys(map, {"kind", "radius", "period_steps"}, context);
-      if (auto item = Find(map, "radius")) formation.radius_m = Positive(*item);
+      if (auto item = Find(map, "radius")) {
+        Positive(*item);
+        formation.radius_m = NumberIn(*item, 0.0, core::kMaxCoordinateM, kPositionLimit);
+      }
       if (auto item = Find(map, "period_steps")) formation.period_steps = Int(*item, 2);
     } else if (kind == "line") {
       formation.kind = K::kLine;
       CheckKeys(map, {"kind", "spacing", "direction"}, context);
-      if (auto item = Find(map, "spacing")) formation.spacing_m = Positive(*item);
+      if (auto item = Find(map, "spacing")) {
+        formation.spacing_m = Positive(*item);
+        const double length = (num_agents - 1) * formation.spacing_m;
+        if (length > core::kMaxCoordinateM) {
+          Fail(*item, "the line (num_agents - 1) * spacing is " + FormatDouble(length) +
+                          " m long (" + kPositionLimit + ")");
+        }
+      }
       if (auto item = Find(map, "direction")) {
         const Vec3 d = Vector3(*item);
         const double norm = Norm(d);
@@ -348,7 +424,7 @@ class Parser : private internal::Reader {
     } else {
       formation.kind = K::kOffsets;
       CheckKeys(map, {"kind", "offsets"}, context);
-      formation.offsets = Vectors(Require(map, "offsets"), num_agents);
+      formation.offsets = Positions(Require(map, "offsets"), num_agents);
     }
   }
 
@@ -356,10 +432,10 @@ class Parser : private internal::Reader {
     for (const Item& entry : PerAgent(seq, spec.num_agents, "{start, target, velocity} maps")) {
       CheckKeys(entry, {"start", "target", "velocity"});
       core::TrajectorySpec t;
-      t.start = Vector3(Require(entry, "start"));
-      t.target = Vector3(Require(entry, "target"));
+      t.start = Position(Require(entry, "start"));
+      t.target = Position(Require(entry, "target"));
       const Item velocity = Require(entry, "velocity");
-      t.velocity = Vector3(velocity);
+      t.velocity = Velocity(velocity);
       const Vec3 d = {t.target[0] - t.start[0], t.target[1] - t.start[1], t.target[2] - t.start[2]};
       const double d_norm = Norm(d);
       const double v_norm = Norm(t.velocity);
@@ -379,6 +455,12 @@ class Parser : private internal::Reader {
           Fail(velocity,
                "the velocity must point from start towards target (parallel to "
                "target - start, relative tolerance 1e-3)");
+        }
+        // A crawl (1e-300 m/s) would make the arrival step overflow.
+        if (d_norm / v_norm > core::kMaxDurationS) {
+          Fail(velocity, "reaches the target after " + FormatDouble(d_norm / v_norm) +
+                             " s; a deployment may take at most " +
+                             FormatDouble(core::kMaxDurationS) + " s");
         }
       }
       spec.deployment.push_back(t);
@@ -412,7 +494,7 @@ class Parser : private internal::Reader {
     }
     const std::optional<Item> starts = Find(map, "starts");
     if (starts) {
-      plan.starts = Vectors(*starts, n);
+      plan.starts = Positions(*starts, n);
     } else if (spec.initial.kind == core::InitialStateSpec::Kind::kExplicit) {
       plan.starts = spec.initial.positions;
     }
@@ -421,17 +503,22 @@ class Parser : private internal::Reader {
     const std::optional<Item> duration = Find(map, "duration");
     if (speed && duration) Fail(*duration, "give either 'speed' or 'duration', not both");
     if (speed) {
-      plan.speed_mps = Positive(*speed);
+      Positive(*speed);
+      plan.speed_mps = NumberIn(*speed, 0.0, core::kMaxSpeedMps, kSpeedLimit);
       if (plan.profile.kind != core::MotionProfileKind::kConstantVelocity) {
         Fail(*speed,
              "'speed' applies to profile kind 'constant_velocity' only; a smooth profile takes "
              "a 'duration' or its limits v_max and a_max");
       }
     }
-    if (duration) plan.duration_s = Positive(*duration);
+    if (duration) {
+      Positive(*duration);
+      plan.duration_s =
+          NumberIn(*duration, 0.0, core::kMaxDurationS, "the limit on a deployment's duration");
+    }
 
     if (plan.kind == Case::kIndependent) {
-      plan.targets = Vectors(Require(map, "targets"), n);
+      plan.targets = Positions(Require(map, "targets"), n);
       const std::optional<Item> assign = Find(map, "assign");
       if (assign) plan.assign = Bool(*assign);
       if (plan.assign && plan.starts.empty()) {
@@ -473,8 +560,16 @@ class Parser : private internal::Reader {
       profile.kind = kind == "min_jerk" ? K::kMinJerk : K::kTrapezoid;
       CheckKeys(map, {"kind", "v_max", "a_max"}, context);
     }
-    if (auto item = Find(map, "v_max")) profile.v_max_mps = Positive(*item);
-    if (auto item = Find(map, "a_max")) profile.a_max_mps2 = Positive(*item);
+    if (auto item = Find(map, "v_max")) {
+      Positive(*item);
+      profile.v_max_mps = NumberIn(*item, 0.0, core::kMaxSpeedMps, kSpeedLimit);
+    }
+    if (auto item = Find(map, "a_max")) {
+      Positive(*item);
+      profile.a_max_mps2 =
+          NumberIn(*item, 0.0, core::kMaxAccelMps2,
+                   "accelerations are limited to " + FormatDouble(core::kMaxAccelMps2) + " m/s^2");
+    }
     if (profile.kind == K::kTrapezoid && !(profile.a_max_mps2 > 0.0)) {
       Fail(map.mark, Join(map.path, "a_max"), "required key 'a_max' is missing (" + context + ")");
     }
@@ -498,18 +593,18 @@ class Parser : private internal::Reader {
         slot = entry.path;
         group.agents.push_back(a);
       }
-      group.area = Vector3(Require(entry, "area"));
+      group.area = Position(Require(entry, "area"));
       if (auto offsets = Find(entry, "offsets")) {
         const std::vector<Item> items = Elements(*offsets, "[x, y, z] vectors");
         if (items.size() != ids.size()) {
           Fail(*offsets, "expected " + std::to_string(ids.size()) + " offsets (one per UAV in " +
                              "uavs), found " + std::to_string(items.size()));
         }
-        for (const Item& item : items) group.offsets.push_back(Vector3(item));
+        for (const Item& item : items) group.offsets.push_back(Position(item));
       } else {
         group.offsets.assign(ids.size(), Vec3{0, 0, 0});
       }
-      if (auto start = Find(entry, "start")) group.start = Vector3(*start);
+      if (auto start = Find(entry, "start")) group.start = Position(*start);
       plan.groups.push_back(std::move(group));
     }
     for (std::size_t i = 0; i < group_of.size(); ++i) {
@@ -526,13 +621,17 @@ class Parser : private internal::Reader {
     if (kind == "random") {
       initial.kind = core::InitialStateSpec::Kind::kRandom;
       CheckKeys(map, {"kind", "position_range", "velocity_range"}, "for initial kind 'random'");
-      if (auto item = Find(map, "position_range")) initial.position_range_m = NonNegative(*item);
-      if (auto item = Find(map, "velocity_range")) initial.velocity_range_mps = NonNegative(*item);
+      if (auto item = Find(map, "position_range")) {
+        initial.position_range_m = NumberIn(*item, 0.0, core::kMaxCoordinateM, kPositionLimit);
+      }
+      if (auto item = Find(map, "velocity_range")) {
+        initial.velocity_range_mps = NumberIn(*item, 0.0, core::kMaxSpeedMps, kSpeedLimit);
+      }
     } else {
       initial.kind = core::InitialStateSpec::Kind::kExplicit;
       CheckKeys(map, {"kind", "positions", "velocities"}, "for initial kind 'explicit'");
-      initial.positions = Vectors(Require(map, "positions"), num_agents);
-      if (auto item = Find(map, "velocities")) initial.velocities = Vectors(*item, num_agents);
+      initial.positions = Positions(Require(map, "positions"), num_agents);
+      if (auto item = Find(map, "velocities")) initial.velocities = Velocities(*item, num_agents);
     }
   }
 };
@@ -541,6 +640,18 @@ class Parser : private internal::Reader {
 
 core::SwarmSpec ParseSwarmSpec(const std::string& yaml_text, const std::string& source_name) {
   return Parser(source_name).Parse(internal::ParseDocument(yaml_text, source_name));
+}
+
+void OverrideSteps(std::int64_t steps, const std::string& option, core::SwarmSpec* spec) {
+  const std::int64_t most = std::min(core::kMaxSteps, core::MaxSteps(*spec));
+  if (steps < 1 || steps > most) {
+    throw ConfigError(option, 0, 0, "steps",
+                      std::to_string(steps) + " is outside 1.." + std::to_string(most) +
+                          " (the limit on steps and on the output of " +
+                          std::to_string(spec->num_agents) + " agents, " +
+                          std::to_string(core::kMaxOutputBytes >> 30) + " GiB)");
+  }
+  spec->steps = steps;
 }
 
 core::SwarmSpec LoadSwarmSpec(const std::string& path) {

@@ -1,6 +1,7 @@
 #include "skein/config/qos.h"
 
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -55,7 +56,7 @@ class QosParser : private internal::Reader {
       Fail(top, "the document must be a map of DDS settings, found " + Describe(root));
     }
     CheckKeys(top, {"domain_id", "transport", "discovery", "lease_duration", "deadline_factor",
-                    "lifespan", "profiles_file", "topics"});
+                    "lifespan", "profiles_file", "security", "topics"});
     if (auto item = Find(top, "domain_id")) {
       s.domain_id = IntIn(*item, 0, kMaxDomainId,
                           "a DDS domain id (the default RTPS port mapping allows 0..232)");
@@ -72,6 +73,7 @@ class QosParser : private internal::Reader {
     if (auto item = Find(top, "lifespan")) s.lifespan_s = Lifespan(*item);
     if (auto item = Find(top, "profiles_file")) s.profiles_file = ProfilesFile(*item);
     if (auto item = Find(top, "topics")) ParseTopics(*item, s);
+    if (auto item = Find(top, "security")) ParseSecurity(*item, s.security);
     return s;
   }
 
@@ -136,6 +138,34 @@ class QosParser : private internal::Reader {
       Fail(item, "the Fast DDS XML profiles file " + shown + " is a directory");
     }
     return resolved;
+  }
+
+  /// `security: on|off` (true|false), or a map {enabled, pki_dir}.
+  void ParseSecurity(const Item& item, SecuritySettings& sec) const {
+    if (!item.node.IsMap()) {
+      if (!item.node.IsScalar()) {
+        Fail(item, "expected on, off or a map {enabled, pki_dir}, found " + Describe(item.node));
+      }
+      sec.enabled = Bool(item);
+      return;
+    }
+    CheckKeys(item, {"enabled", "pki_dir"});
+    if (auto enabled = Find(item, "enabled")) sec.enabled = Bool(*enabled);
+    if (auto dir = Find(item, "pki_dir")) sec.pki_dir = PkiDir(*dir);
+  }
+
+  /// "" (the default PKI location) or a directory, resolved against base_dir_ if relative. It
+  /// need not exist yet (skein-pki creates it), but must not be a file.
+  std::string PkiDir(const Item& item) const {
+    const std::string text = String(item);
+    if (text.empty()) return text;
+    std::filesystem::path path(text);
+    if (path.is_relative() && !base_dir_.empty()) path = base_dir_ / path;
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_directory(path, ec)) {
+      Fail(item, "the PKI directory '" + path.string() + "' is a file, not a directory");
+    }
+    return path.string();
   }
 
   void ParseTopics(const Item& map, DdsSettings& s) const {
@@ -213,6 +243,17 @@ DdsSettings Parse(const std::string& yaml_text, const std::string& source_name,
 }
 
 }  // namespace
+
+std::string DefaultPkiDir() {
+  const auto env = [](const char* name) {
+    const char* value = std::getenv(name);
+    return std::string(value != nullptr ? value : "");
+  };
+  if (std::string dir = env("SKEIN_PKI_DIR"); !dir.empty()) return dir;
+  if (std::string data = env("XDG_DATA_HOME"); !data.empty()) return data + "/skein/pki";
+  const std::string home = env("HOME");
+  return (home.empty() ? std::string(".") : home) + "/.local/share/skein/pki";
+}
 
 DdsSettings ParseDdsSettings(const std::string& yaml_text, const std::string& source_name) {
   return Parse(yaml_text, source_name, {});

@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
+
 namespace skein::config::internal {
 namespace {
 
@@ -100,18 +102,44 @@ std::string ReadFile(const std::string& path, const std::string& what) {
   return text.str();
 }
 
+namespace {
+
+// Counts documents without building them (see ParseDocument).
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+}  // namespace
+
 YAML::Node ParseDocument(const std::string& text, const std::string& source_name) {
-  std::vector<YAML::Node> documents;
   try {
-    documents = YAML::LoadAll(text);
+    // Not YAML::LoadAll: yaml-cpp 0.7 never returns from it on a stray ',' (the text ","; found
+    // by tests/fuzz, jbeder/yaml-cpp#1040), its parser reporting empty documents forever.
+    // Counting stops at the second document.
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    int documents = 0;
+    while (documents < 2 && parser.HandleNextDocument(counter)) ++documents;
+    if (documents > 1) {
+      throw ConfigError(source_name, 0, 0, "", "expected one YAML document, found more");
+    }
+    return documents == 0 ? YAML::Node() : YAML::Load(text);
   } catch (const YAML::Exception& e) {
     ThrowAt(source_name, e.mark, "", "YAML syntax error: " + e.msg);
   }
-  if (documents.size() > 1) {
-    throw ConfigError(source_name, 0, 0, "",
-                      "expected one YAML document, found " + std::to_string(documents.size()));
-  }
-  return documents.empty() ? YAML::Node() : documents.front();
 }
 
 Item RootItem(const YAML::Node& root) {
@@ -239,6 +267,16 @@ double Reader::Probability(const Item& item) const {
   return value;
 }
 
+double Reader::NumberIn(const Item& item, double lo, double hi, const std::string& limit) const {
+  const double value = Number(item);
+  const std::string why = limit.empty() ? "" : " (" + limit + ")";
+  if (value < lo)
+    Fail(item, "must be >= " + FormatDouble(lo) + ", got " + FormatDouble(value) + why);
+  if (value > hi)
+    Fail(item, "must be <= " + FormatDouble(hi) + ", got " + FormatDouble(value) + why);
+  return value;
+}
+
 std::int64_t Reader::Integer(const Item& item, const std::string& expected) const {
   const std::string& text = PlainScalar(item, expected);
   std::int64_t value = 0;
@@ -248,11 +286,13 @@ std::int64_t Reader::Integer(const Item& item, const std::string& expected) cons
   return value;
 }
 
-std::int64_t Reader::IntegerIn(const Item& item, std::int64_t lo, std::int64_t hi) const {
+std::int64_t Reader::IntegerIn(const Item& item, std::int64_t lo, std::int64_t hi,
+                               const std::string& limit) const {
   const std::int64_t value = Integer(item);
   const std::string& text = item.node.Scalar();
-  if (value < lo) Fail(item, "must be >= " + std::to_string(lo) + ", got " + text);
-  if (value > hi) Fail(item, "must be <= " + std::to_string(hi) + ", got " + text);
+  const std::string why = limit.empty() ? "" : " (" + limit + ")";
+  if (value < lo) Fail(item, "must be >= " + std::to_string(lo) + ", got " + text + why);
+  if (value > hi) Fail(item, "must be <= " + std::to_string(hi) + ", got " + text + why);
   return value;
 }
 

@@ -115,11 +115,15 @@ class Reader {
   double Positive(const Item& item) const;     ///< > 0
   double NonNegative(const Item& item) const;  ///< >= 0
   double Probability(const Item& item) const;  ///< in [0, 1]
+  /// A number in [lo, hi]: "must be >= lo, got X" / "must be <= hi, got X", followed by
+  /// " (`limit`)" when `limit` says what the bound is (e.g. "the limit on positions").
+  double NumberIn(const Item& item, double lo, double hi, const std::string& limit = "") const;
 
   /// A decimal integer that fits in 64 bits; `expected` describes it for a non-integer.
   std::int64_t Integer(const Item& item, const std::string& expected = "an integer") const;
   /// An integer in [lo, hi] ("must be >= lo, got X" / "must be <= hi, got X").
-  std::int64_t IntegerIn(const Item& item, std::int64_t lo, std::int64_t hi) const;
+  std::int64_t IntegerIn(const Item& item, std::int64_t lo, std::int64_t hi,
+                         const std::string& limit = "") const;
   int Int(const Item& item, int lo, int hi = std::numeric_limits<int>::max()) const;
   std::uint64_t Unsigned(const Item& item) const;
 

@@ -48,4 +48,11 @@ AgentStepResult AgentController::Step(std::span<const NeighbourSample> neighbour
   return out;
 }
 
+void AgentController::Restart(std::int64_t step, const AgentState& state) {
+  step_ = step;
+  state_ = state;
+  history_.Put(step, state);
+  history_.FillBefore(step, state);
+}
+
 }  // namespace skein::core

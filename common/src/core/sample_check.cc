@@ -1,5 +1,6 @@
 #include "skein/core/sample_check.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace skein::core {
@@ -42,6 +43,18 @@ SampleVerdict CheckSample(const SampleLimits& limits, int claimed_id, int writer
   if (sample_step > now_step) return SampleVerdict::kFuture;
   if (sample_step < 0 || now_step - sample_step > limits.tau_m) return SampleVerdict::kStale;
   return SampleVerdict::kAccepted;
+}
+
+SampleLimits SampleLimitsFor(const SwarmSpec& spec) {
+  SampleLimits limits;
+  limits.num_agents = spec.num_agents;
+  limits.tau_m = spec.tau_m();
+  limits.max_abs_position_m = kSamplePositionFactor * kMaxCoordinateM;
+  if (spec.sigma_s > 0.0) {
+    limits.max_abs_velocity_mps =
+        std::max(limits.max_abs_velocity_mps, 2.0 * limits.max_abs_position_m / spec.sigma_s);
+  }
+  return limits;
 }
 
 std::uint64_t SampleCounters::rejected() const {

@@ -1,6 +1,7 @@
 #include "skein/dds/convert.h"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -105,42 +106,90 @@ ClockTickReport FromMsg(const msg::ClockTick& m) {
   return {m.step(), m.finished(), m.live_agents(), m.expected_samples(), m.abort_reason()};
 }
 
-msg::NetemConfig ToMsg(const NetemChangeReport& c) {
-  msg::NetemConfig m;
-  m.revision(c.revision);
-  m.p(c.change.p.value_or(-1.0));
-  m.t_m_s(c.change.t_m_s.value_or(-1.0));
-  m.tau_max_steps(c.change.tau_max_steps.value_or(-1));
-  if (c.change.links) {
-    for (const core::Edge& e : *c.change.links) {
-      m.links().push_back(static_cast<std::uint32_t>(e.i + 1));
-      m.links().push_back(static_cast<std::uint32_t>(e.j + 1));
-    }
+namespace {
+
+// Ids 1-based on the wire, in int range.
+std::vector<std::uint32_t> FlattenLinks(const std::vector<core::Edge>& edges) {
+  std::vector<std::uint32_t> out;
+  out.reserve(2 * edges.size());
+  for (const core::Edge& e : edges) {
+    out.push_back(static_cast<std::uint32_t>(e.i + 1));
+    out.push_back(static_cast<std::uint32_t>(e.j + 1));
   }
+  return out;
+}
+
+std::vector<core::Edge> UnflattenLinks(const std::vector<std::uint32_t>& ids) {
+  if (ids.size() % 2 != 0) {
+    throw std::invalid_argument("netem change: the link list has an odd number of ids");
+  }
+  std::vector<core::Edge> edges;
+  edges.reserve(ids.size() / 2);
+  for (std::size_t k = 0; k + 1 < ids.size(); k += 2) {
+    for (const std::uint32_t id : {ids[k], ids[k + 1]}) {
+      if (id < 1 || id > static_cast<std::uint32_t>(std::numeric_limits<int>::max())) {
+        throw std::invalid_argument("netem change: agent id " + std::to_string(id) +
+                                    " is outside 1.." +
+                                    std::to_string(std::numeric_limits<int>::max()));
+      }
+    }
+    edges.push_back({static_cast<int>(ids[k]) - 1, static_cast<int>(ids[k + 1]) - 1});
+  }
+  return edges;
+}
+
+constexpr double kAbsent = -1.0;  // "unchanged" on the wire, exactly
+
+}  // namespace
+
+msg::NetemChange ToMsg(const NetemChangeReport& c) {
+  msg::NetemChange m;
+  m.revision(c.revision);
+  m.p(c.change.p.value_or(kAbsent));
+  m.t_m_s(c.change.t_m_s.value_or(kAbsent));
+  m.tau_max_steps(c.change.tau_max_steps.value_or(-1));
+  if (c.change.links) m.links(FlattenLinks(*c.change.links));
   m.apply_at_step(c.change.apply_at_step);
   return m;
 }
 
-NetemChangeReport FromMsg(const msg::NetemConfig& m) {
+NetemChangeReport FromMsg(const msg::NetemChange& m) {
   NetemChangeReport r;
   r.revision = m.revision();
-  if (m.p() >= 0) r.change.p = m.p();
-  if (m.t_m_s() >= 0) r.change.t_m_s = m.t_m_s();
-  if (m.tau_max_steps() >= 0) r.change.tau_max_steps = m.tau_max_steps();
-  if (!m.links().empty()) {
-    if (m.links().size() % 2 != 0) {
-      throw std::invalid_argument("netem config: the link list has an odd number of ids");
-    }
-    std::vector<core::Edge> edges;
-    for (std::size_t k = 0; k + 1 < m.links().size(); k += 2) {
-      if (m.links()[k] < 1 || m.links()[k + 1] < 1) {
-        throw std::invalid_argument("netem config: agent ids start at 1");
-      }
-      edges.push_back({static_cast<int>(m.links()[k]) - 1, static_cast<int>(m.links()[k + 1]) - 1});
-    }
-    r.change.links = std::move(edges);
-  }
+  // Only the exact sentinel means absent: p = -0.5 or NaN reaches the validator and is refused.
+  if (!(m.p() == kAbsent)) r.change.p = m.p();
+  if (!(m.t_m_s() == kAbsent)) r.change.t_m_s = m.t_m_s();
+  if (m.tau_max_steps() != -1) r.change.tau_max_steps = m.tau_max_steps();
+  if (!m.links().empty()) r.change.links = UnflattenLinks(m.links());
   r.change.apply_at_step = m.apply_at_step();
+  return r;
+}
+
+msg::NetemConfig ToMsg(const NetemConfigReport& c) {
+  msg::NetemConfig m;
+  m.revision(c.revision);
+  m.requester(c.requester);
+  m.applied(c.applied);
+  m.reason(c.reason);
+  m.step(c.step);
+  m.p(c.p.value_or(kAbsent));
+  m.t_m_s(c.t_m_s);
+  m.tau_max_steps(c.tau_max_steps.value_or(-1));
+  m.links(FlattenLinks(c.links));
+  return m;
+}
+
+NetemConfigReport FromMsg(const msg::NetemConfig& m) {
+  NetemConfigReport r;
+  r.revision = m.revision();
+  r.requester = m.requester();
+  r.applied = m.applied();
+  r.reason = m.reason();
+  r.step = m.step();
+  if (m.p() >= 0.0) r.p = m.p();
+  r.t_m_s = m.t_m_s();
+  if (m.tau_max_steps() >= 0) r.tau_max_steps = m.tau_max_steps();
+  r.links = UnflattenLinks(m.links());
   return r;
 }
 

@@ -3,16 +3,22 @@
 #include <charconv>
 #include <cstdlib>
 #include <deque>
+#include <filesystem>
 #include <mutex>
 #include <stdexcept>
+#include <system_error>
+#include <vector>
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 
 #include "skein/cli/log.h"
 #include "skein/dds/link_dst_filter.h"
+#include "skein/dds/shm_cleanup.h"
 #include "skeinTypeObject.h"
 
 namespace skein::dds {
@@ -34,51 +40,161 @@ std::optional<int> ParseAgentParticipantName(std::string_view name) {
   return id;
 }
 
-// Records the name of every discovered participant by GUID prefix (middleware thread). Names are
+// Records the identity of every discovered writer by GUID (middleware thread): the one partition
+// of its publisher. Discovery reports a writer before it is matched, so its identity is known
+// before its first sample arrives. A writer whose partition changes after discovery is marked
+// unknown for good: Access-Permissions checks a changed partition but does not unmatch a writer it
+// already accepted, so the first, checked partition is the only one trusted. Identities are
 // interned in a deque that never shrinks, so a reader can hand out views without copying.
 class Participant::Listener : public fdds::DomainParticipantListener {
  public:
   explicit Listener(CallbackError* error) : error_(error) {}
 
-  void on_participant_discovery(fdds::DomainParticipant*,
-                                rtps::ParticipantDiscoveryInfo&& info) override {
+  void on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
     try {
-      if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
-          info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT) {
-        Add(info.info.m_guid.guidPrefix, info.info.m_participantName.to_string());
+      using S = rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+      const rtps::GUID_t guid = info.info.guid();
+      std::lock_guard<std::mutex> lock(mutex_);
+      switch (info.status) {
+        case S::DISCOVERED_WRITER:
+          identities_[guid] = Intern(IdentityOf(info.info.m_qos.m_partition.getNames()));
+          break;
+        case S::CHANGED_QOS_WRITER: {
+          const std::string* now = Intern(IdentityOf(info.info.m_qos.m_partition.getNames()));
+          const auto it = identities_.find(guid);
+          if (it == identities_.end()) {
+            identities_[guid] = now;
+          } else if (it->second != now) {
+            it->second = nullptr;
+          }
+          break;
+        }
+        case S::REMOVED_WRITER:
+          // Kept: samples of a writer that has just gone may still wait in a reader's queue, and
+          // they are still its samples. GUIDs are not reused, so the map only grows by writers.
+          break;
       }
     } catch (...) {
       error_->Capture();
     }
   }
-  std::string_view Find(const rtps::GuidPrefix_t& prefix) const {
+
+  std::string_view Find(const rtps::GUID_t& guid) const {
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = names_.find(prefix);
-    return it == names_.end() ? std::string_view() : std::string_view(*it->second);
-  }
-  void Add(const rtps::GuidPrefix_t& prefix, const std::string& name) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = names_.find(prefix);
-    if (it != names_.end() && *it->second == name) return;
-    interned_.push_back(name);
-    names_[prefix] = &interned_.back();
+    const auto it = identities_.find(guid);
+    return it == identities_.end() || it->second == nullptr ? std::string_view()
+                                                            : std::string_view(*it->second);
   }
 
  private:
+  // The identity a publisher's partitions name: exactly one partition, a plain name (a wildcard
+  // names no one). "" otherwise.
+  static std::string IdentityOf(const std::vector<std::string>& partitions) {
+    if (partitions.size() != 1) return {};
+    const std::string& p = partitions.front();
+    return p.find_first_of("*?[]\\") == std::string::npos ? p : std::string();
+  }
+  // nullptr for "", else the interned copy (mutex_ held).
+  const std::string* Intern(const std::string& identity) {
+    if (identity.empty()) return nullptr;
+    for (const std::string& known : interned_) {
+      if (known == identity) return &known;
+    }
+    interned_.push_back(identity);
+    return &interned_.back();
+  }
+
   CallbackError* error_;
   mutable std::mutex mutex_;
   std::deque<std::string> interned_;
-  std::map<rtps::GuidPrefix_t, const std::string*> names_;
+  std::map<rtps::GUID_t, const std::string*> identities_;
 };
 
 namespace {
 
-void RegisterTypesOnce() {
+// Segments and ports left in /dev/shm by processes killed with SIGKILL are never reclaimed by
+// Fast DDS 2.9 (nor by `fastdds shm clean`, here); once per process, before its first
+// participant, remove those whose owner is gone (RemoveStaleShmFiles: Fast DDS's own flock test).
+void RemoveStaleShmOnce(const config::DdsSettings& settings) {
+  if (settings.transport == config::DdsSettings::Transport::kUdp) return;
   static std::once_flag once;
-  std::call_once(once, [] { registerskeinTypes(); });
+  std::call_once(once, [] {
+    const ShmCleanupReport r = RemoveStaleShmFiles();
+    if (!r.removed.empty()) {
+      spdlog::info("removed {} stale Fast DDS shared-memory files of dead processes from {}",
+                   r.removed.size(), kDefaultShmDir);
+    }
+    if (!r.failed.empty()) {
+      spdlog::warn("could not remove {} stale Fast DDS shared-memory files (e.g. {}/{})",
+                   r.failed.size(), kDefaultShmDir, r.failed.front());
+    }
+  });
 }
 
-fdds::DomainParticipantQos MakeQos(const config::DdsSettings& s, const std::string& name) {
+void RegisterTypesOnce() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    registerskeinTypes();
+    // Fast DDS logs to stdout by default, and DDS Security logs every refused peer or endpoint
+    // as an error: to stderr with the rest of the log, or it would corrupt a process's stdout
+    // (skein-ground --json prints its summary there).
+    eprosima::fastdds::dds::Log::ClearConsumers();
+    auto consumer = std::make_unique<eprosima::fastdds::dds::StdoutErrConsumer>();
+    consumer->stderr_threshold(eprosima::fastdds::dds::Log::Kind::Info);
+    eprosima::fastdds::dds::Log::RegisterConsumer(std::move(consumer));
+  });
+}
+
+std::string IdentityFor(const config::DdsSettings& s, const std::string& name) {
+  return s.security.identity.empty() ? name : s.security.identity;
+}
+
+// The builtin plugins with the identity's credentials from the PKI; each file must exist, so that
+// a missing one is named here rather than by a terse plugin error.
+void AddSecurity(const config::SecuritySettings& sec, const std::string& identity,
+                 fdds::DomainParticipantQos& qos) {
+  const std::string dir = sec.pki_dir.empty() ? config::DefaultPkiDir() : sec.pki_dir;
+  const auto file = [&](const std::string& relative) {
+    const std::string path = std::filesystem::absolute(dir + "/" + relative).string();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      throw std::runtime_error(
+          "DDS Security is on, but " + path +
+          " does not exist: create the PKI with `skein-pki --dir " + dir +
+          " --agents N` (the launcher does it for you), or set `security: off` in the QoS "
+          "file to run unsecured");
+    }
+    return "file://" + path;
+  };
+  auto& props = qos.properties().properties();
+  const auto set = [&](const std::string& key, const std::string& value) {
+    props.emplace_back(key, value);
+  };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", file("ca.pem"));
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(identity + "/cert.pem"));
+  set("dds.sec.auth.builtin.PKI-DH.private_key", file(identity + "/key.pem"));
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", file("ca.pem"));
+  set("dds.sec.access.builtin.Access-Permissions.governance", file("governance.p7s"));
+  set("dds.sec.access.builtin.Access-Permissions.permissions", file(identity + "/permissions.p7s"));
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+// Said once per process, at the first participant, as a warning: with security off anyone on the
+// network can read everything, write anything, and claim any identity.
+void WarnIfUnsecured(const config::DdsSettings& s) {
+  static std::once_flag once;
+  if (s.security.enabled) return;
+  std::call_once(once, [] {
+    spdlog::warn(
+        "DDS SECURITY IS OFF (QoS file: security: off): every process on the network can read "
+        "and write every skein topic and claim any identity. For debugging only.");
+  });
+}
+
+fdds::DomainParticipantQos MakeQos(const config::DdsSettings& s, const std::string& name,
+                                   const std::string& identity) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (!s.profiles_file.empty() && factory->load_XML_profiles_file(s.profiles_file) !=
                                       eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
@@ -120,15 +236,21 @@ fdds::DomainParticipantQos MakeQos(const config::DdsSettings& s, const std::stri
     server.metatrafficUnicastLocatorList.push_back(locator);
     builtin.discovery_config.m_DiscoveryServers.push_back(server);
   }
+  if (s.security.enabled) AddSecurity(s.security, identity, qos);
   return qos;
 }
 
 }  // namespace
 
 Participant::Participant(const config::DdsSettings& settings, const std::string& name)
-    : settings_(settings), name_(name), listener_(std::make_unique<Listener>(&callback_error_)) {
+    : settings_(settings),
+      name_(name),
+      identity_(IdentityFor(settings, name)),
+      listener_(std::make_unique<Listener>(&callback_error_)) {
   RegisterTypesOnce();
-  const fdds::DomainParticipantQos qos = MakeQos(settings, name);
+  RemoveStaleShmOnce(settings);
+  WarnIfUnsecured(settings);
+  const fdds::DomainParticipantQos qos = MakeQos(settings, name, identity_);
   fdds::StatusMask mask = fdds::StatusMask::none();
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<fdds::DomainId_t>(settings.domain_id), qos, listener_.get(), mask);
@@ -136,7 +258,6 @@ Participant::Participant(const config::DdsSettings& settings, const std::string&
     throw std::runtime_error("cannot create DDS participant '" + name + "' on domain " +
                              std::to_string(settings.domain_id));
   }
-  listener_->Add(participant_->guid().guidPrefix, name);
   // Every participant has the link-sample filter: agents create their ContentFilteredTopic with
   // it, and netem's writer can then evaluate it itself and send each reader only its samples.
   if (participant_->register_content_filter_factory(kLinkDstFilterClass, &LinkDstFilterFactory()) !=
@@ -144,8 +265,14 @@ Participant::Participant(const config::DdsSettings& settings, const std::string&
     throw std::runtime_error(std::string("cannot register the DDS content filter ") +
                              kLinkDstFilterClass);
   }
-  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  // Writers in the partition of this process's identity (which Access-Permissions lets only that
+  // identity's certificate use); readers in every partition.
+  fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  publisher_qos.partition().push_back(identity_.c_str());
+  fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  subscriber_qos.partition().push_back("*");
+  publisher_ = participant_->create_publisher(publisher_qos);
+  subscriber_ = participant_->create_subscriber(subscriber_qos);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     participant_->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
@@ -179,7 +306,9 @@ fdds::Topic* Participant::GetTopic(const std::string& topic_name, const fdds::Ty
 
 std::string_view Participant::WriterName(const fdds::SampleInfo& info) const {
   const rtps::GUID_t guid = rtps::iHandle2GUID(info.publication_handle);
-  return listener_->Find(guid.guidPrefix);
+  // This participant's own writers are in its own partition.
+  if (guid.guidPrefix == participant_->guid().guidPrefix) return identity_;
+  return listener_->Find(guid);
 }
 
 }  // namespace skein::dds

@@ -24,6 +24,7 @@ auto& Pick(Settings& s, TopicKind kind) {
     case TopicKind::kClock:
       return s.clock;
     case TopicKind::kNetemConfig:
+    case TopicKind::kNetemChange:
       return s.netem_config;
   }
   return s.state;
@@ -48,9 +49,14 @@ void Apply(const config::TopicQos& q, Qos* qos) {
 // Writer and reader take the same reliability, durability, history, DEADLINE and LIFESPAN.
 // LIFESPAN is enforced by the reader's own QoS in Fast DDS 2.9, so both sides carry it.
 template <class Qos>
-Qos Make(Qos qos, const config::DdsSettings& s, TopicKind kind, const QosTiming& timing) {
-  Apply(Pick(s, kind), &qos);
-  const ResourceLimits limits = CalcResourceLimits(Pick(s, kind), KeyedCount(kind, timing));
+Qos Make(Qos qos, const config::DdsSettings& settings, TopicKind kind, const QosTiming& timing) {
+  config::TopicQos topic = Pick(settings, kind);
+  if ((kind == TopicKind::kNetemConfig || kind == TopicKind::kNetemChange) && !topic.keep_all) {
+    topic.history_depth = std::max(topic.history_depth, kNetemControlHistoryDepth);
+  }
+  const config::DdsSettings& s = settings;
+  Apply(topic, &qos);
+  const ResourceLimits limits = CalcResourceLimits(topic, KeyedCount(kind, timing));
   qos.resource_limits().max_instances = limits.max_instances;
   qos.resource_limits().max_samples_per_instance = limits.max_samples_per_instance;
   qos.resource_limits().max_samples = limits.max_samples;
@@ -102,7 +108,15 @@ QosTiming MakeQosTiming(const core::SwarmSpec& spec, bool timed) {
 
 fdds::DataWriterQos MakeWriterQos(const config::DdsSettings& s, TopicKind kind,
                                   const QosTiming& timing) {
-  fdds::DataWriterQos qos = Make(fdds::DATAWRITER_QOS_DEFAULT, s, kind, timing);
+  // The recorder takes states and link status on its own thread and may fall behind; a KEEP_LAST
+  // writer discards what it has not yet delivered once its depth is exceeded, and a fast lockstep
+  // run's recording had gaps (84 of 12000 states). The writer keeps as much as the recorder does.
+  config::DdsSettings deep = s;
+  if (kind == TopicKind::kState || kind == TopicKind::kLinkStatus) {
+    config::TopicQos& q = Pick(deep, kind);
+    q.history_depth = std::max(q.history_depth, kRecorderHistoryDepth);
+  }
+  fdds::DataWriterQos qos = Make(fdds::DATAWRITER_QOS_DEFAULT, deep, kind, timing);
   if (kind == TopicKind::kLinkSample) {
     // Writer-side filtering of the agents' ContentFilteredTopics happens for at most this many
     // readers (Fast DDS's default is 32); beyond it every sample goes to every reader.

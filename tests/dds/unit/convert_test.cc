@@ -81,12 +81,13 @@ TEST(ConvertTest, LinkStatusFromTheDraws) {
 }
 
 TEST(ConvertTest, ClockTickRoundTrip) {
-  const ClockTickReport t{12, false, {1, 2, 4}, {2, 0, 1, 3}};
+  const ClockTickReport t{12, false, {1, 2, 4}, {2, 0, 1, 3}, "agent 3 is gone"};
   const ClockTickReport back = FromMsg(ToMsg(t));
   EXPECT_EQ(back.step, 12);
   EXPECT_FALSE(back.finished);
   EXPECT_EQ(back.live_agents, t.live_agents);
   EXPECT_EQ(back.expected_samples, t.expected_samples);
+  EXPECT_EQ(back.abort_reason, "agent 3 is gone");
 }
 
 TEST(ConvertTest, NetemChangeRoundTripAndMalformedLinks) {
@@ -105,12 +106,44 @@ TEST(ConvertTest, NetemChangeRoundTripAndMalformedLinks) {
   EXPECT_EQ((*back.change.links)[1].i, 2);
   EXPECT_EQ((*back.change.links)[1].j, 3);
   EXPECT_EQ(back.change.apply_at_step, 100);
-  msg::NetemConfig odd = ToMsg(c);
+  msg::NetemChange odd = ToMsg(c);
   odd.links().push_back(9);
   EXPECT_THROW(FromMsg(odd), std::invalid_argument);
-  msg::NetemConfig zero = ToMsg(c);
+  msg::NetemChange zero = ToMsg(c);
   zero.links()[0] = 0;
   EXPECT_THROW(FromMsg(zero), std::invalid_argument);
+  msg::NetemChange huge = ToMsg(c);
+  huge.links()[0] = 0xffffffffu;  // would wrap to a negative int
+  EXPECT_THROW(FromMsg(huge), std::invalid_argument);
+  // An out-of-range value is kept for the validator, not read as "unchanged".
+  msg::NetemChange tau = ToMsg(c);
+  tau.tau_max_steps(-7);
+  EXPECT_EQ(FromMsg(tau).change.tau_max_steps, -7);
+}
+
+TEST(ConvertTest, NetemConfigRoundTrip) {
+  NetemConfigReport c;
+  c.revision = 9;
+  c.requester = "skein_netem_ctl";
+  c.applied = false;
+  c.reason = "invalid: p: 2 is not a probability in [0, 1]";
+  c.step = 120;
+  c.p = 0.8;
+  c.t_m_s = 0.4;
+  c.links = {{0, 1}, {1, 2}};
+  const NetemConfigReport back = FromMsg(ToMsg(c));
+  EXPECT_EQ(back.revision, 9u);
+  EXPECT_EQ(back.requester, c.requester);
+  EXPECT_FALSE(back.applied);
+  EXPECT_EQ(back.reason, c.reason);
+  EXPECT_EQ(back.step, 120);
+  EXPECT_EQ(back.p, 0.8);
+  EXPECT_EQ(back.t_m_s, 0.4);
+  EXPECT_FALSE(back.tau_max_steps.has_value());  // the scenario's delay laws
+  ASSERT_EQ(back.links.size(), 2u);
+  EXPECT_EQ(back.links[1].j, 2);
+  c.p.reset();  // Gilbert-Elliott links
+  EXPECT_FALSE(FromMsg(ToMsg(c)).p.has_value());
 }
 
 TEST(ConvertTest, MissionRoundTripThroughASpec) {

@@ -9,11 +9,14 @@
 
 namespace skein::dds::testing {
 
-/// UDP on `domain` (every test has its own: ctest runs tests in parallel).
+/// UDP on `domain` (every test has its own: ctest runs tests in parallel). DDS Security off: these
+/// tests check the wiring inside one process, which security does not change, and need no PKI
+/// (the real-process tests, tests/dds, run secured).
 inline config::DdsSettings TestSettings(int domain) {
   config::DdsSettings s;
   s.domain_id = domain;
   s.transport = config::DdsSettings::Transport::kUdp;
+  s.security.enabled = false;
   return s;
 }
 

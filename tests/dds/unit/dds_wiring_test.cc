@@ -117,6 +117,7 @@ TEST(ResourceLimits, A64AgentSwarmsStatesAllGetThrough) {
   config::DdsSettings settings;
   settings.domain_id = 76;
   settings.transport = config::DdsSettings::Transport::kUdp;
+  settings.security.enabled = false;  // the wiring, not security (dds_test_support.h)
   core::SwarmSpec spec;
   spec.num_agents = 64;
   const QosTiming timing = MakeQosTiming(spec, false);

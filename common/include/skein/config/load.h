@@ -3,6 +3,7 @@
 /// Loading and validating a scenario YAML file into a core::SwarmSpec, with errors that name the
 /// file, line, column and key path (schema: config/README.md). The only place yaml-cpp is used.
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -40,5 +41,10 @@ core::SwarmSpec LoadSwarmSpec(const std::string& path);
 /// As LoadSwarmSpec, from text in memory; `source_name` stands for the file name in messages.
 /// @throws ConfigError on any syntax or schema error.
 core::SwarmSpec ParseSwarmSpec(const std::string& yaml_text, const std::string& source_name);
+
+/// Sets spec->steps from a command line's `option` (e.g. "--steps"), within the limits the file's
+/// `steps` has (1..core::kMaxSteps, and core::MaxSteps(*spec) for the output size).
+/// @throws ConfigError naming `option` and the limit.
+void OverrideSteps(std::int64_t steps, const std::string& option, core::SwarmSpec* spec);
 
 }  // namespace skein::config

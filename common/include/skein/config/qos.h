@@ -22,6 +22,23 @@ struct TopicQos {
 /// must stay below 65536).
 inline constexpr int kMaxDomainId = 232;
 
+/// DDS Security (Fast DDS builtin plugins PKI-DH, Access-Permissions, AES-GCM-GMAC) and where the
+/// credentials are. The PKI (made by skein-pki) holds ca.pem, governance.p7s and, per identity,
+/// <identity>/cert.pem, key.pem and permissions.p7s.
+struct SecuritySettings {
+  bool enabled = true;  ///< false only for debugging: every process then warns at start-up
+  /// The PKI directory; "" means DefaultPkiDir() at the time the participant is created. The
+  /// loader resolves a relative path against the QoS file's directory.
+  std::string pki_dir;
+  /// The identity whose certificate the participant presents; "" means its participant name.
+  /// Not a YAML key: only a test tool (skein-inject) presents another process's identity.
+  std::string identity;
+};
+
+/// $SKEIN_PKI_DIR if set and not empty, else $XDG_DATA_HOME/skein/pki, else
+/// $HOME/.local/share/skein/pki (outside any repository: the CA's key must not be committed).
+std::string DefaultPkiDir();
+
 /// Everything DDS-related that a process needs, the same file for all processes on a host.
 struct DdsSettings {
   enum class Transport { kShm, kUdp, kBoth, kXml };
@@ -39,6 +56,7 @@ struct DdsSettings {
   double lifespan_s = -1.0;
   std::string
       profiles_file;  ///< optional Fast DDS XML; env FASTRTPS_DEFAULT_PROFILES_FILE also works
+  SecuritySettings security;
 
   TopicQos state{TopicQos::Reliability::kReliable, TopicQos::Durability::kVolatile, false, 64};
   TopicQos link_sample{TopicQos::Reliability::kReliable, TopicQos::Durability::kVolatile, false,

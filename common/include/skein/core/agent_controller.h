@@ -49,6 +49,10 @@ class AgentController {
   /// hold at most one sample per alive link. Advances to t + 1.
   AgentStepResult Step(std::span<const NeighbourSample> neighbours);
 
+  /// Goes on from step `step` with state `state`, as if the agent had always held it (its own
+  /// history, for the internal delay, is filled with it): a process that lost its state rejoins.
+  void Restart(std::int64_t step, const AgentState& state);
+
  private:
   SwarmSpec spec_;
   int agent_;

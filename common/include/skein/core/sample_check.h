@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "skein/core/controller.h"
+#include "skein/core/swarm_spec.h"
 
 namespace skein::core {
 
@@ -33,6 +34,15 @@ struct SampleLimits {
   double max_abs_position_m = 1.0e6;
   double max_abs_velocity_mps = 1.0e4;
 };
+
+/// The limits for the samples of a scenario the loader accepted: N, tau_m, a position bound of
+/// kSamplePositionFactor * kMaxCoordinateM (every position input is at most kMaxCoordinateM and
+/// the divergence threshold at most kMaxDivergenceThresholdM, so a run that has not diverged stays
+/// far inside), and a velocity bound of max(1e4, 2 * position bound / sigma): a faster sample
+/// would leave the position box within one step. Callers that keep more history than tau_m
+/// (netem, the ground station) set tau_m themselves.
+SampleLimits SampleLimitsFor(const SwarmSpec& spec);
+inline constexpr double kSamplePositionFactor = 10.0;
 
 /// Checks a state sample claiming to be agent `claimed_id` (1-based) of step `sample_step`,
 /// written by the process of agent `writer_id` (1-based; 0 when the writer is not an agent

@@ -174,8 +174,46 @@ struct SwarmSpec {
   std::int64_t steps = 1000;
   double divergence_threshold_m = 1.0e3;  ///< an error above this means divergence
 
-  /// tau_m = ceil(t_m / sigma), with a 1e-9 tolerance so that 0.4 / 0.2 gives 2.
+  /// tau_m = ceil(t_m / sigma), with a 1e-9 tolerance so that 0.4 / 0.2 gives 2. Saturates at
+  /// INT_MAX (and is 0 for t_m or sigma <= 0) instead of overflowing; the loader refuses anything
+  /// above kMaxTauMSteps.
   int tau_m() const;
 };
+
+// ---- Input limits ------------------------------------------------------------------------------
+// Every process loads the same file, and the loader refuses a scenario outside these limits, so a
+// scenario that one process accepts runs in all of them (config/README.md, "Limits").
+
+inline constexpr int kMaxAgents = 8192;     ///< num_agents (dense analyses: N x N matrices)
+inline constexpr double kMinSigmaS = 1e-4;  ///< the time slot sigma [s] (10 kHz)
+inline constexpr double kMaxSigmaS = 10.0;  ///< [s]
+inline constexpr double kMaxAbsGain = 1e4;  ///< |k1| [1/s^2] and |k2| [1/s]
+inline constexpr int kMaxTauMSteps = 32;    ///< tau_m: netem keeps 32 steps of history
+inline constexpr std::int64_t kMaxSteps = 100'000'000;   ///< steps (231 days at sigma = 0.2 s)
+inline constexpr double kMaxCoordinateM = 1e5;           ///< |any position component| [m] (100 km)
+inline constexpr double kMaxSpeedMps = 1e3;              ///< |any velocity component|, speeds [m/s]
+inline constexpr double kMaxAccelMps2 = 1e4;             ///< accelerations [m/s^2]
+inline constexpr double kMaxDurationS = 1e7;             ///< a deployment duration [s] (116 days)
+inline constexpr double kMaxDivergenceThresholdM = 1e5;  ///< divergence_threshold [m]
+/// What one step of one agent, and of one link, costs in the outputs that grow with steps: a row
+/// of skein-sim's states.csv (measured 356 bytes with full-precision numbers) or of the ground
+/// station's recording (similar), and a row of links.csv / the links table. Upper estimates.
+inline constexpr std::int64_t kStateRowBytes = 512;
+inline constexpr std::int64_t kLinkRowBytes = 64;
+/// The cap on steps * (N * kStateRowBytes + links * kLinkRowBytes): 16 GiB.
+inline constexpr std::int64_t kMaxOutputBytes = std::int64_t{16} << 30;
+
+/// ceil(t_m / sigma - 1e-9) as an integer, saturated to [0, INT_MAX]: no overflow for any finite
+/// (or infinite) input.
+int TauMSteps(double t_m_s, double sigma_s);
+
+/// The bytes one step adds to the outputs: N * kStateRowBytes + 2 * edges * kLinkRowBytes
+/// (links.csv has one row per edge; the recording may hold both orientations).
+std::int64_t OutputBytesPerStep(const SwarmSpec& spec);
+
+/// The largest `steps` this scenario may run: min(kMaxSteps, kMaxOutputBytes /
+/// OutputBytesPerStep). A command-line override of the steps (skein-sim --steps, skein-ground
+/// --steps) should be checked against it too.
+std::int64_t MaxSteps(const SwarmSpec& spec);
 
 }  // namespace skein::core

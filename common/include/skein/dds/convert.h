@@ -33,9 +33,15 @@ LinkStatusReport FromMsg(const msg::LinkStatus& m);
 msg::ClockTick ToMsg(const ClockTickReport& t);
 ClockTickReport FromMsg(const msg::ClockTick& m);
 
-msg::NetemConfig ToMsg(const NetemChangeReport& c);
-/// @throws std::invalid_argument if the flattened link list has an odd length or an id < 1.
-NetemChangeReport FromMsg(const msg::NetemConfig& m);
+msg::NetemChange ToMsg(const NetemChangeReport& c);
+/// Absent values are exactly -1 (p, t_m, tau_max) or an empty link list; anything else is kept as
+/// sent, for config::ValidateNetemChange to judge. @throws std::invalid_argument if the flattened
+/// link list has an odd length or an id outside 1..INT_MAX.
+NetemChangeReport FromMsg(const msg::NetemChange& m);
+
+msg::NetemConfig ToMsg(const NetemConfigReport& c);
+/// @throws std::invalid_argument as FromMsg(msg::NetemChange) for the link list.
+NetemConfigReport FromMsg(const msg::NetemConfig& m);
 
 /// The mission part of a spec: formation, trajectories, compensation, steps.
 msg::Mission MakeMission(const core::SwarmSpec& spec, std::uint32_t revision,

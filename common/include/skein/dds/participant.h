@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// A Fast DDS participant built from DdsSettings (transports, discovery, lease), owning its
-/// publisher, subscriber and topics, and knowing which process wrote each sample.
+/// A Fast DDS participant built from DdsSettings (transports, discovery, lease, DDS Security),
+/// owning its publisher, subscriber and topics, and knowing which process wrote each sample.
 
 #include <map>
 #include <memory>
@@ -22,7 +22,8 @@
 
 namespace skein::dds {
 
-/// Participant names identify processes: "skein_agent_<id>", "skein_netem", "skein_ground".
+/// Participant names identify processes: "skein_agent_<id>", "skein_netem", "skein_ground",
+/// "skein_netem_ctl". Each is also the identity (certificate) the process presents with security.
 std::string AgentParticipantName(int agent_id);
 /// The id of "skein_agent_<id>" (decimal, no sign or leading zero, >= 1); nullopt for any other
 /// name.
@@ -33,6 +34,12 @@ constexpr const char* kGroundParticipantName = "skein_ground";
 /// RAII: the constructor creates everything or throws std::runtime_error; the destructor deletes
 /// all contained entities. Registers the generated type objects before creating the participant
 /// (required for ContentFilteredTopic). Not copyable.
+///
+/// Identity: the process's identity is its name (or settings.security.identity). Its publisher is
+/// in the DDS partition named after it, its subscriber in "*". With security on, the identity is
+/// the certificate's, and each identity's permissions allow its writers only in its own partition,
+/// so a writer's partition says, authenticated, which process it belongs to. With security off the
+/// partition is chosen by the process and proves nothing, exactly like a participant name.
 class Participant {
  public:
   Participant(const config::DdsSettings& settings, const std::string& name);
@@ -45,14 +52,18 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
   const config::DdsSettings& settings() const { return settings_; }
   const std::string& name() const { return name_; }
+  /// The identity this participant presents (its certificate with security on).
+  const std::string& identity() const { return identity_; }
 
   /// The topic `topic_name` of `type` (registered on first use), created once and cached.
   eprosima::fastdds::dds::Topic* GetTopic(const std::string& topic_name,
                                           const eprosima::fastdds::dds::TypeSupport& type);
 
-  /// The participant name of the process whose writer sent a sample, from discovery; empty if that
-  /// participant has not been discovered (which a reader treats as an unknown writer). The view
-  /// stays valid while this participant lives (names are interned, never freed).
+  /// The identity of the process whose writer sent a sample: the partition of that writer's
+  /// publisher, learnt at its discovery (the certificate-backed identity when security is on).
+  /// Empty if the writer is unknown, has not exactly one concrete partition, or changed its
+  /// partition after discovery (a reader treats all these as an unknown writer). The view stays
+  /// valid while this participant lives (identities are interned, never freed).
   std::string_view WriterName(const eprosima::fastdds::dds::SampleInfo& info) const;
 
   /// Rethrows, on the calling thread, an exception that a middleware callback of this participant
@@ -65,6 +76,7 @@ class Participant {
 
   config::DdsSettings settings_;
   std::string name_;
+  std::string identity_;
   CallbackError callback_error_;
   std::unique_ptr<Listener> listener_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;

@@ -5,6 +5,7 @@
 /// are 1-based, as on the wire.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,10 +78,24 @@ struct MissionInfo {
   std::int64_t start_time_ns = 0;  ///< realtime: CLOCK_REALTIME of step 0; 0 in lockstep
 };
 
-/// skein/netem_config: a runtime change and its revision.
+/// skein/netem_change: a runtime change request and its revision (unique per request).
 struct NetemChangeReport {
   std::uint32_t revision = 0;
   config::NetemChange change;
+};
+
+/// skein/netem_config (netem only): netem's answer to change `revision` from `requester`, and its
+/// running network configuration after it. Revision 0: the start-up configuration.
+struct NetemConfigReport {
+  std::uint32_t revision = 0;
+  std::string requester;
+  bool applied = false;
+  std::string reason;                ///< refused: why; applied: what changed
+  std::int64_t step = 0;             ///< the step boundary it was applied or refused at
+  std::optional<double> p;           ///< running Bernoulli survival; nullopt: Gilbert-Elliott links
+  double t_m_s = 0.0;                ///< running drop bound [s]
+  std::optional<int> tau_max_steps;  ///< running uniform delay upper end; nullopt: the scenario's
+  std::vector<core::Edge> links;     ///< running links (0-based)
 };
 
 }  // namespace skein::dds

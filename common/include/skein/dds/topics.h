@@ -16,10 +16,27 @@ constexpr const char* kLinkSampleTopic = "skein/link_sample";
 constexpr const char* kLinkStatusTopic = "skein/link_status";
 constexpr const char* kMissionTopic = "skein/mission";
 constexpr const char* kClockTopic = "skein/clock";
+/// netem's answers and running configuration (only netem publishes).
 constexpr const char* kNetemConfigTopic = "skein/netem_config";
+/// Change requests to netem (skein_ground, skein_netem_ctl).
+constexpr const char* kNetemChangeTopic = "skein/netem_change";
 
-/// The topics whose QoS the settings describe.
-enum class TopicKind { kState, kLinkSample, kLinkStatus, kMission, kClock, kNetemConfig };
+/// The topics whose QoS the settings describe. kNetemChange takes the settings' netem_config QoS
+/// (reliable, durable): a request and its answer travel alike.
+enum class TopicKind {
+  kState,
+  kLinkSample,
+  kLinkStatus,
+  kMission,
+  kClock,
+  kNetemConfig,
+  kNetemChange
+};
+
+/// KEEP_LAST depth of the netem control topics at least (skein/netem_change, skein/netem_config):
+/// with a depth of 1, netem's answers to requests that arrive together overwrote each other before
+/// their requesters read them.
+inline constexpr int kNetemControlHistoryDepth = 32;
 
 /// The swarm-dependent inputs of the QoS.
 /// Timing: DEADLINE = deadline_factor * sigma and LIFESPAN = t_m on the state and link-sample
@@ -55,6 +72,8 @@ QosTiming MakeQosTiming(const core::SwarmSpec& spec, bool timed);
 /// The keyed-instance count of a topic for the given swarm size (1 for the unkeyed topics).
 int KeyedCount(TopicKind kind, const QosTiming& t);
 
+/// The writers of recorded topics (states, link status) keep at least kRecorderHistoryDepth
+/// samples (KEEP_LAST), so a recorder that falls behind still gets every sample.
 eprosima::fastdds::dds::DataWriterQos MakeWriterQos(const config::DdsSettings& s, TopicKind kind,
                                                     const QosTiming& timing);
 eprosima::fastdds::dds::DataReaderQos MakeReaderQos(const config::DdsSettings& s, TopicKind kind,

@@ -1,0 +1,49 @@
+#pragma once
+/// @file
+/// Removal of the Fast DDS shared-memory files that a killed process (kill -9) left in /dev/shm,
+/// keeping every file whose owner is still alive. No Fast DDS includes: it works on the names.
+///
+/// What Fast DDS 2.9 leaves there (domain name "fastrtps", the default of the SHM transport;
+/// src/cpp/rtps/transport/shared_mem/SharedMemManager.hpp and SharedMemGlobal.hpp):
+/// - a participant's segment `fastrtps_<hex uuid>`, with the lock file `fastrtps_<uuid>_el` that
+///   the owner holds with flock(LOCK_EX) for the segment's lifetime (RobustExclusiveLock);
+/// - a listening port `fastrtps_port<id>`, its named mutex `sem.fastrtps_port<id>_mutex`, and the
+///   lock file of its listener(s): `fastrtps_port<id>_el` (flock LOCK_EX, an exclusive listener)
+///   or `fastrtps_port<id>_sl` (flock LOCK_SH, shared listeners; RobustSharedLock).
+/// flock locks die with their process, so a lock file that can be locked exclusively has no live
+/// owner: that is Fast DDS's own zombie test (Port::is_zombie, SegmentWrapper::check_alive).
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace skein::dds {
+
+/// How old a lock file must be before RemoveStaleShmFiles may treat it as stale.
+inline constexpr std::chrono::milliseconds kDefaultShmMinAge{2000};
+
+/// Fast DDS's shared-memory directory on Linux.
+inline constexpr const char* kDefaultShmDir = "/dev/shm";
+
+/// What RemoveStaleShmFiles found, as file names inside the directory.
+struct ShmCleanupReport {
+  std::vector<std::string> removed;  ///< files of dead owners, now deleted
+  std::vector<std::string> live;     ///< lock files still held by a live process (kept)
+  std::vector<std::string> failed;   ///< stale files that could not be deleted (e.g. EACCES)
+};
+
+/// Removes, in `dir`, the Fast DDS files whose owner process is gone. A group is the segment or
+/// port `fastrtps_<base>` together with `fastrtps_<base>_el`, `fastrtps_<base>_sl` and
+/// `sem.fastrtps_<base>_mutex`; it is stale when it has at least one lock file (`_el`/`_sl`) and
+/// every one of them can be locked with flock(LOCK_EX | LOCK_NB). The locks are held while the
+/// group's files are deleted (lock files last), so a process starting at that moment sees the
+/// group as taken, not half-deleted. Files without a lock file (a port whose listeners closed
+/// cleanly: Fast DDS reuses it, and a live writer may still map it) and any other name are left
+/// alone. A group with a lock file younger than `min_age` is left alone too: Fast DDS
+/// creates a lock file (open O_CREAT) a moment before it flocks it, and a process starting right
+/// then must not lose its files. Never throws; a missing `dir` gives an empty report.
+ShmCleanupReport RemoveStaleShmFiles(const std::filesystem::path& dir = kDefaultShmDir,
+                                     std::chrono::milliseconds min_age = kDefaultShmMinAge);
+
+}  // namespace skein::dds

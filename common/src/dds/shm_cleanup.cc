@@ -1,0 +1,125 @@
+#include "skein/dds/shm_cleanup.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <map>
+#include <string_view>
+#include <system_error>
+
+namespace skein::dds {
+namespace {
+
+constexpr std::string_view kPrefix = "fastrtps_";
+constexpr std::string_view kLockSuffixes[] = {"_el", "_sl"};
+
+bool IsHex(std::string_view s) {
+  if (s.empty()) return false;
+  for (char c : s) {
+    const bool hex = (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F');
+    if (!hex) return false;
+  }
+  return true;
+}
+
+bool IsDigits(std::string_view s) {
+  if (s.empty()) return false;
+  for (char c : s) {
+    if (c < '0' || c > '9') return false;
+  }
+  return true;
+}
+
+/// `<uuid>` of a segment or `port<id>` of a port: the part between "fastrtps_" and a lock suffix.
+bool IsGroupBase(std::string_view base) {
+  if (base.substr(0, 4) == "port") return IsDigits(base.substr(4));
+  return IsHex(base);
+}
+
+/// An open lock file; closing it releases our flock.
+struct HeldLock {
+  int fd = -1;
+  HeldLock() = default;
+  HeldLock(const HeldLock&) = delete;
+  HeldLock& operator=(const HeldLock&) = delete;
+  HeldLock(HeldLock&& o) noexcept : fd(o.fd) { o.fd = -1; }
+  ~HeldLock() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+enum class LockState { kFree, kHeld, kGone };
+
+/// Tries flock(LOCK_EX | LOCK_NB) on `path` without creating it: kFree (we now hold it), kHeld (a
+/// live process holds it, shared or exclusive), kGone (the file vanished or cannot be opened).
+LockState TryLock(const std::filesystem::path& path, HeldLock* out) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
+  if (fd < 0) return LockState::kGone;
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd);
+    return err == EWOULDBLOCK ? LockState::kHeld : LockState::kGone;
+  }
+  out->fd = fd;
+  return LockState::kFree;
+}
+
+}  // namespace
+
+ShmCleanupReport RemoveStaleShmFiles(const std::filesystem::path& dir,
+                                     std::chrono::milliseconds min_age) {
+  ShmCleanupReport report;
+  std::error_code ec;
+  // base -> its lock file names present in the directory.
+  std::map<std::string, std::vector<std::string>> groups;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, kPrefix.size(), kPrefix) != 0) continue;
+    for (std::string_view suffix : kLockSuffixes) {
+      if (name.size() <= kPrefix.size() + suffix.size()) continue;
+      if (name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+      const std::string base =
+          name.substr(kPrefix.size(), name.size() - kPrefix.size() - suffix.size());
+      if (IsGroupBase(base)) groups[base].push_back(name);
+    }
+  }
+  for (const auto& [base, locks] : groups) {
+    bool fresh = false;
+    for (const std::string& lock : locks) {
+      std::error_code time_ec;
+      const auto written = std::filesystem::last_write_time(dir / lock, time_ec);
+      fresh = fresh || (!time_ec && min_age.count() > 0 &&
+                        std::filesystem::file_time_type::clock::now() - written < min_age);
+    }
+    if (fresh) continue;  // perhaps created but not yet flocked by a starting process
+    std::vector<HeldLock> held;
+    bool alive = false;
+    for (const std::string& lock : locks) {
+      HeldLock h;
+      const LockState state = TryLock(dir / lock, &h);
+      if (state == LockState::kHeld) {
+        alive = true;
+        report.live.push_back(lock);
+      } else if (state == LockState::kFree) {
+        held.push_back(std::move(h));
+      }
+    }
+    if (alive || held.empty()) continue;  // a live owner, or the files went away meanwhile
+    const std::string segment = std::string(kPrefix) + base;
+    std::vector<std::string> files = {segment, "sem." + segment + "_mutex"};
+    files.insert(files.end(), locks.begin(), locks.end());  // lock files last
+    for (const std::string& f : files) {
+      std::error_code rm;
+      if (std::filesystem::remove(dir / f, rm)) {
+        report.removed.push_back(f);
+      } else if (rm) {
+        report.failed.push_back(f);
+      }
+    }
+  }
+  return report;
+}
+
+}  // namespace skein::dds

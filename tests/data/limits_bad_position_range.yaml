@@ -1,0 +1,15 @@
+# Refused at load: position_range 2e6 ran in skein-sim, but netem rejected every state as out of range.
+name: limits_bad_position_range
+num_agents: 4
+sigma: 0.2
+gains: {k1: 0.08, k2: 0.13}
+edges: [[1, 2], [2, 3], [3, 4], [4, 1]]
+link_model: {kind: bernoulli, p: 0.7}
+delays:
+  t_m: 0.4
+  internal: {default: {kind: uniform}}
+  channel: {default: {kind: uniform}}
+formation: {kind: circle_consistent, radius: 1.0, period_steps: 48}
+initial: {kind: random, position_range: 2e6, velocity_range: 0.0}
+seed: 20240601
+steps: 2000
