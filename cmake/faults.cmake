@@ -28,5 +28,5 @@ endforeach()
 # A flood of bad samples: counted, logged at a limited rate, and no real state lost.
 add_test(NAME dds.flood COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
   ${CMAKE_SOURCE_DIR}/tests/dds/test_flood.py)
-set_tests_properties(dds.flood PROPERTIES LABELS dds TIMEOUT 600 RUN_SERIAL TRUE
+set_tests_properties(dds.flood PROPERTIES LABELS "dds;stress" TIMEOUT 600 RUN_SERIAL TRUE
   ENVIRONMENT "SKEIN_BUILD_DIR=${CMAKE_BINARY_DIR}")

@@ -101,7 +101,9 @@ End Receive(double timeout_s, RecordingSession* session, LiveView* live, Recorde
   while (!cli::StopRequested()) {
     states->Wait(kPollPeriod);
     const double now = cli::NowMonotonicS();
+    bool took = false;
     states->TakeEach([&](const dds::Received<msg::AgentState>& r) {
+      took = true;
       session->OnState(r.writer, dds::FromMsg(r.data), r.reception_timestamp_ns, now);
     });
     links->TakeEach([&](const dds::Received<msg::LinkStatus>& r) {
@@ -115,9 +117,12 @@ End Receive(double timeout_s, RecordingSession* session, LiveView* live, Recorde
       spdlog::info("{}", live->StatusLine());
       last_status = now;
     }
-    if (live->mission_over(now)) {
-      // Wait a little for the last steps' link status, then close whatever is left.
-      if (!over_at) over_at = now;
+    // Lockstep: netem's "finished" tick ends the mission too, should an agent's final state be
+    // lost (a flood sharing its key can push it out of the reader's history).
+    if (live->mission_over(now) || (clock.watch != nullptr && clock.watch->finished())) {
+      // Wait a little for the last steps' link status, then close whatever is left; the grace
+      // starts again while states still come in (a backlog behind a flood is still being taken).
+      if (!over_at || took) over_at = now;
       if (live->steps_closed() == live->num_steps() || now - *over_at >= kDrainGraceS) {
         return End::kFinished;
       }

@@ -5,13 +5,33 @@ import csv
 import dataclasses
 import os
 import sys
+import tempfile
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), os.pardir, os.pardir))
 sys.path.insert(0, os.path.join(REPO, "ground_station"))
 
 from skein_launch import tools  # noqa: E402
 
-QOS = os.path.join(REPO, "config", "qos.yaml")
+SECURED_QOS = os.path.join(REPO, "config", "qos.yaml")
+
+
+def _qos_for_tests():
+    """config/qos.yaml (DDS Security on), or with SKEIN_TEST_SECURITY=off (the asan test preset: the
+    sanitizers slow Fast DDS's authentication handshakes, which it gives up after about 4 s) a copy
+    with security off. The security tests use SECURED_QOS either way."""
+    if os.environ.get("SKEIN_TEST_SECURITY", "on") != "off":
+        return SECURED_QOS
+    with open(SECURED_QOS, encoding="utf-8") as f:
+        text = f.read()
+    if "  enabled: true " not in text:
+        raise RuntimeError(f"{SECURED_QOS}: no 'security: enabled: true' to turn off")
+    fd, path = tempfile.mkstemp(prefix="skein_qos_insecure_", suffix=".yaml")
+    with os.fdopen(fd, "w", encoding="utf-8") as f:
+        f.write(text.replace("  enabled: true ", "  enabled: false", 1))
+    return path
+
+
+QOS = _qos_for_tests()
 
 STATE_COLUMNS = ["step", "agent", "x", "y", "z", "vx", "vy", "vz"]
 

@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from skein_launch import SwarmOptions, commands, run_swarm, start_action
-from swarm_checks import QOS, repo_path
+from swarm_checks import QOS, SECURED_QOS, repo_path
 
 # Away from conftest.py's and fault_support.py's domains.
 DOMAINS = {
@@ -134,8 +134,8 @@ def test_set_times_out_without_an_answer(build_dir, domain, tmp_path):
     # DDS Security on (config/qos.yaml): skein_netem_ctl must be allowed to read the answers.
     change = tmp_path / "late.yaml"
     change.write_text("p: 0.5\napply_at_step: 100000\n")
-    argv = commands.netem_set_argv(build_dir, str(change), qos=QOS, domain=domain) + ["--answer-timeout", "3"]
-    result = run(build_dir, QOS, domain, tmp_path, [start_action("set_late", argv, after_s=2.0)],
+    argv = commands.netem_set_argv(build_dir, str(change), qos=SECURED_QOS, domain=domain) + ["--answer-timeout", "3"]
+    result = run(build_dir, SECURED_QOS, domain, tmp_path, [start_action("set_late", argv, after_s=2.0)],
                  check_ground=False)
     end = result.ends["set_late"]
     assert end.returncode == 1, end.report()

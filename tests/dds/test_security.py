@@ -10,7 +10,7 @@ import json
 import subprocess
 
 from skein_launch import Supervisor, commands, start_action
-from swarm_checks import QOS, compare_with_sim, repo_path
+from swarm_checks import SECURED_QOS as QOS, compare_with_sim, repo_path
 
 CONFIG = repo_path("config", "paper_switching_tau2.yaml")
 STEPS = 200
@@ -60,7 +60,7 @@ def test_a_participant_without_credentials_reads_and_writes_nothing(swarm, build
         peers.start("listen_observer", inject_argv(build_dir, domain, "--identity", "skein_observer", "--kind",
                                                    "listen", report=logs / "listen_observer.json"),
                     logs / "listen_observer.log")
-        result = swarm(CONFIG, steps=STEPS)
+        result = swarm(CONFIG, steps=STEPS, qos=QOS)
     assert not [e.report() for e in peers.ends().values() if e.failed]
 
     unauthenticated = read_json(logs / "listen_none.json")["received_by_writer"]
@@ -90,7 +90,8 @@ def test_agent_3s_certificate_cannot_publish_as_agent_2(swarm, build_dir, domain
     report = tmp_path / "impostor.json"
     impostor = inject_argv(build_dir, domain, "--identity", "skein_agent_3", "--name", "skein_agent_2",
                            "--repartition", "skein_agent_2", "--kind", "all", "--claim", "2", report=report)
-    result = swarm(CONFIG, steps=IMPOSTOR_STEPS, actions=[start_action("impostor", impostor, after_s=JOIN_AFTER_S)])
+    result = swarm(CONFIG, steps=IMPOSTOR_STEPS, qos=QOS,
+                   actions=[start_action("impostor", impostor, after_s=JOIN_AFTER_S)])
     assert "impostor" in result.ends, "the impostor was started"
     assert read_json(report)["sent"] > 0, "and it published"
     for reader in ("netem", "ground"):

@@ -17,6 +17,7 @@ bool LockstepWatch::OnTick(std::string_view writer, const ClockTickReport& tick,
   ticked_ = true;
   last_heard_ns_ = now_ns;
   if (tick.step > last_step_) last_step_ = tick.step;
+  if (tick.finished) finished_ = true;
   if (!tick.abort_reason.empty() && !end_) {
     end_ = WatchEnd::kAborted;
     reason_ = fmt::format("netem aborted the mission at step {}: {}", tick.step, tick.abort_reason);
@@ -29,7 +30,7 @@ void LockstepWatch::OnMatched(int matched_writers, std::int64_t now_ns) {
 }
 
 std::optional<WatchEnd> LockstepWatch::Check(std::int64_t now_ns) {
-  if (!end_ && now_ns - last_heard_ns_ > timeout_ns_) {
+  if (!end_ && !finished_ && now_ns - last_heard_ns_ > timeout_ns_) {
     end_ = WatchEnd::kNetemLost;
     const double silent_s = static_cast<double>(now_ns - last_heard_ns_) / 1e9;
     reason_ = ticked_ ? fmt::format(

@@ -70,6 +70,14 @@ Qos Make(Qos qos, const config::DdsSettings& settings, TopicKind kind, const Qos
   return qos;
 }
 
+// The settings with `kind`'s KEEP_LAST depth raised to kRecorderHistoryDepth.
+config::DdsSettings Deepened(const config::DdsSettings& s, TopicKind kind) {
+  config::DdsSettings deep = s;
+  config::TopicQos& q = Pick(deep, kind);
+  q.history_depth = std::max(q.history_depth, kRecorderHistoryDepth);
+  return deep;
+}
+
 }  // namespace
 
 int KeyedCount(TopicKind kind, const QosTiming& t) {
@@ -111,12 +119,9 @@ fdds::DataWriterQos MakeWriterQos(const config::DdsSettings& s, TopicKind kind,
   // The recorder takes states and link status on its own thread and may fall behind; a KEEP_LAST
   // writer discards what it has not yet delivered once its depth is exceeded, and a fast lockstep
   // run's recording had gaps (84 of 12000 states). The writer keeps as much as the recorder does.
-  config::DdsSettings deep = s;
-  if (kind == TopicKind::kState || kind == TopicKind::kLinkStatus) {
-    config::TopicQos& q = Pick(deep, kind);
-    q.history_depth = std::max(q.history_depth, kRecorderHistoryDepth);
-  }
-  fdds::DataWriterQos qos = Make(fdds::DATAWRITER_QOS_DEFAULT, deep, kind, timing);
+  const bool recorded = kind == TopicKind::kState || kind == TopicKind::kLinkStatus;
+  fdds::DataWriterQos qos =
+      Make(fdds::DATAWRITER_QOS_DEFAULT, recorded ? Deepened(s, kind) : s, kind, timing);
   if (kind == TopicKind::kLinkSample) {
     // Writer-side filtering of the agents' ContentFilteredTopics happens for at most this many
     // readers (Fast DDS's default is 32); beyond it every sample goes to every reader.
@@ -134,9 +139,7 @@ fdds::DataReaderQos MakeReaderQos(const config::DdsSettings& s, TopicKind kind,
 
 fdds::DataReaderQos MakeRecorderQos(const config::DdsSettings& s, TopicKind kind,
                                     const QosTiming& timing) {
-  config::DdsSettings deep = s;
-  config::TopicQos& q = Pick(deep, kind);
-  q.history_depth = std::max(q.history_depth, kRecorderHistoryDepth);
+  const config::DdsSettings deep = Deepened(s, kind);
   QosTiming untimed = timing;
   untimed.timed = false;
   return Make(fdds::DATAREADER_QOS_DEFAULT, deep, kind, untimed);

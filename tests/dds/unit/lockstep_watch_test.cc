@@ -38,6 +38,18 @@ TEST(LockstepWatchTest, TicksKeepItGoingAndSilenceEndsIt) {
   EXPECT_EQ(w.last_step(), 1);
 }
 
+// netem exits after its "finished" ticks: its silence then is the mission's end, not a loss (the
+// ground station, missing an agent's final state to a flood, once reported netem gone and exit 1).
+TEST(LockstepWatchTest, AfterTheFinishedTickSilenceIsExpected) {
+  LockstepWatch w(8 * kS, 0);
+  ClockTickReport done = Tick(1500);
+  done.finished = true;
+  EXPECT_FALSE(w.finished());
+  EXPECT_TRUE(w.OnTick(dds::kNetemParticipantName, done, 1 * kS));
+  EXPECT_TRUE(w.finished());
+  EXPECT_FALSE(w.Check(100 * kS));
+}
+
 TEST(LockstepWatchTest, BeforeTheFirstTickAMatchedNetemIsAlive) {
   LockstepWatch w(8 * kS, 0);
   w.OnMatched(1, 7 * kS);  // netem is there, waiting for the swarm

@@ -45,12 +45,15 @@ class LockstepWatch {
   const std::string& reason() const { return reason_; }
   /// The last step announced by netem (-1: none).
   std::int64_t last_step() const { return last_step_; }
+  /// netem announced the mission's end (ClockTick.finished); from then on its silence is expected.
+  bool finished() const { return finished_; }
 
  private:
   std::int64_t timeout_ns_;
   std::int64_t last_heard_ns_;
   std::int64_t last_step_ = -1;
   bool ticked_ = false;
+  bool finished_ = false;
   std::optional<WatchEnd> end_;
   std::string reason_;
 };
