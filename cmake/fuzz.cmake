@@ -45,11 +45,9 @@ if(SKEIN_FUZZ)
       ENVIRONMENT "SKEIN_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}")
   endfunction()
 
-  # yaml-cpp: tests/fuzz/known_findings.h parses too.
-  skein_fuzz_target(scenario LIBS skein_config yaml-cpp)
-  skein_fuzz_target(qos LIBS skein_config yaml-cpp)
-  # netem_change.cc formats with fmt, which skein_config does not link (yet): name it here.
-  skein_fuzz_target(netem_change LIBS skein_config yaml-cpp $<TARGET_NAME_IF_EXISTS:fmt::fmt>)
+  skein_fuzz_target(scenario LIBS skein_config)
+  skein_fuzz_target(qos LIBS skein_config)
+  skein_fuzz_target(netem_change LIBS skein_config)
   skein_fuzz_target(sample_check LIBS skein_dds)
   skein_fuzz_target(wire LIBS skein_dds yaml-cpp)
   skein_fuzz_target(crtp LIBS skein_crtp skein_crtp_tool)

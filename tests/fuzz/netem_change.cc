@@ -8,11 +8,9 @@
 
 #include "skein/config/load.h"
 #include "skein/config/netem_change.h"
-#include "tests/fuzz/known_findings.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  if (skein::fuzz::SkipForYamlCppLoadAllHang(text)) return 0;  // known finding F1
   try {
     const skein::config::NetemChange c = skein::config::ParseNetemChange(text, "fuzz_change.yaml");
     // "at least one change required"; p is a probability.

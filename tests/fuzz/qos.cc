@@ -7,7 +7,6 @@
 
 #include "skein/config/load.h"
 #include "skein/config/qos.h"
-#include "tests/fuzz/known_findings.h"
 
 namespace {
 
@@ -19,7 +18,6 @@ void CheckTopic(const skein::config::TopicQos& q) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  if (skein::fuzz::SkipForYamlCppLoadAllHang(text)) return 0;  // known finding F1
   try {
     const skein::config::DdsSettings s = skein::config::ParseDdsSettings(text, "fuzz_qos.yaml");
     if (s.domain_id < 0 || s.domain_id > skein::config::kMaxDomainId) std::abort();

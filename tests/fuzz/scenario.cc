@@ -6,11 +6,9 @@
 #include <string>
 
 #include "skein/config/load.h"
-#include "tests/fuzz/known_findings.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  if (skein::fuzz::SkipForYamlCppLoadAllHang(text)) return 0;  // known finding F1
   try {
     const skein::core::SwarmSpec spec = skein::config::ParseSwarmSpec(text, "fuzz.yaml");
     (void)spec;

@@ -5,10 +5,9 @@
 // mission) as the nodes do, and is serialised again: a second deserialise/serialise must give the
 // same bytes.
 //
-// Known finding F2 (tests/fuzz/README.md): the generated deserialize() catches only
-// NotEnoughMemoryException, so Fast CDR's BadParamException (a bad encapsulation kind, a bool
-// byte other than 0/1) escapes into the reader's take(). It counts as a rejection here unless
-// SKEIN_FUZZ_STRICT=1.
+// It found that the generated deserialize() let Fast CDR's BadParamException (a bad encapsulation
+// kind, a bool byte other than 0/1) escape into the reader's take(); cmake/patch_pubsubtypes.cmake
+// fixes the generated code, and any escape is now a finding.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -24,7 +23,6 @@
 #include "skein/config/load.h"
 #include "skein/dds/convert.h"
 #include "skeinPubSubTypes.h"
-#include "tests/fuzz/known_findings.h"
 
 namespace {
 
@@ -83,18 +81,14 @@ std::vector<std::uint8_t> Serialize(eprosima::fastdds::dds::TopicDataType& type,
   return {out.data, out.data + out.length};
 }
 
-// Returns false when the bytes are rejected (deserialize() false, or a tolerated escape).
+// Returns false when the bytes are rejected. Nothing may escape: a throwing deserialize() ends a
+// reading process inside Fast DDS's take() (fixed by cmake/patch_pubsubtypes.cmake).
 template <class PubSub, class Msg>
 bool Deserialize(PubSub& type, const std::uint8_t* data, std::size_t size, Msg* sample) {
   SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   if (size > 0) std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);
-  try {
-    return type.deserialize(&payload, sample);
-  } catch (const eprosima::fastcdr::exception::BadParamException&) {
-    if (skein::fuzz::Strict()) throw;  // known finding F2
-    return false;
-  }
+  return type.deserialize(&payload, sample);
 }
 
 template <class PubSub, class Msg>
