@@ -2,7 +2,14 @@
 
 #include <sqlite3.h>
 
+#include <array>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
 
 namespace skein::ground {
 namespace internal {
@@ -60,9 +67,25 @@ void BindText(sqlite3_stmt* s, int idx, const std::string& text) {
   sqlite3_bind_text(s, idx, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT);
 }
 
+/// The tables and columns the readers use; a database without them is not a skein recording.
+const std::map<std::string, std::vector<std::string>>& RequiredSchema() {
+  static const std::map<std::string, std::vector<std::string>> schema = {
+      {"meta", {"key", "value"}},
+      {"states",
+       {"step", "agent", "x", "y", "z", "vx", "vy", "vz", "ux", "uy", "uz", "internal_delay",
+        "source_time_ns", "received_ns"}},
+      {"links", {"step", "i", "j", "alive", "delay_ij", "delay_ji"}},
+  };
+  return schema;
+}
+
 }  // namespace
 
 Recorder::Recorder(const std::string& path, OpenMode mode) : path_(path) {
+  if (mode == OpenMode::kReadOnly) {
+    OpenReadOnly();
+    return;
+  }
   const bool exists = std::filesystem::exists(path);
   if (mode == OpenMode::kCreate && exists) {
     throw RecorderError("recording '" + path + "' already exists; remove it or choose another");
@@ -109,7 +132,57 @@ Recorder::~Recorder() {
 
 void Recorder::Fail(const std::string& what) const {
   throw RecorderError("recording '" + path_ + "': " + what + ": " +
-                      (db_ ? sqlite3_errmsg(db_.get()) : "out of memory"));
+                      (db_ ? sqlite3_errmsg(db_.get()) : "out of memory") +
+                      (read_only_ ? " (not a skein recording?); it was left unchanged" : ""));
+}
+
+void Recorder::Refuse(const std::string& why) const {
+  throw RecorderError("recording '" + path_ + "': the file " + why +
+                      ", so it is not a skein recording (skein-ground --db writes one); it was "
+                      "left unchanged");
+}
+
+// Read-only: an export never writes to its input, so pointing it at the wrong file cannot turn
+// that file into a database (kOpen is read-write and creates the schema). The checks before
+// sqlite3_open_v2 give a clear message for a missing, empty or non-SQLite file; the schema check
+// for another program's database.
+void Recorder::OpenReadOnly() {
+  read_only_ = true;
+  std::error_code ec;
+  const auto status = std::filesystem::status(path_, ec);
+  if (ec || !std::filesystem::exists(status)) Refuse("does not exist");
+  if (!std::filesystem::is_regular_file(status)) Refuse("is not a regular file");
+  if (std::filesystem::file_size(path_, ec) == 0 && !ec) Refuse("is empty");
+  {
+    static constexpr char kMagic[] = "SQLite format 3";  // the 16-byte header of every database
+    std::array<char, sizeof(kMagic)> head{};
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) Refuse("cannot be read");
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    if (in.gcount() != static_cast<std::streamsize>(head.size()) ||
+        std::memcmp(head.data(), kMagic, sizeof(kMagic)) != 0) {
+      Refuse("is not an SQLite database");
+    }
+  }
+  sqlite3* raw = nullptr;
+  const int rc = sqlite3_open_v2(path_.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
+  db_.reset(raw);  // a handle is returned even on failure and must be closed
+  if (rc != SQLITE_OK) Fail("cannot open read-only");
+  sqlite3_busy_timeout(db_.get(), kBusyTimeoutMs);  // a ground station may still be writing it
+  for (const auto& [table, columns] : RequiredSchema()) {
+    std::set<std::string> have;
+    internal::Statement q = Prepare("SELECT name FROM pragma_table_info(?1)");
+    sqlite3_bind_text(q.get(), 1, table.c_str(), -1, SQLITE_TRANSIENT);
+    int step_rc;
+    while ((step_rc = sqlite3_step(q.get())) == SQLITE_ROW) have.insert(ColumnText(q.get(), 0));
+    if (step_rc != SQLITE_DONE) Fail("reading the schema");
+    if (have.empty()) Refuse("is an SQLite database without skein's '" + table + "' table");
+    for (const std::string& col : columns) {
+      if (have.count(col) == 0) {
+        Refuse("is an SQLite database whose '" + table + "' table has no column '" + col + "'");
+      }
+    }
+  }
 }
 
 void Recorder::Exec(const char* sql) const {
@@ -138,6 +211,7 @@ void Recorder::StepDone(sqlite3_stmt* s, const char* what) {
 }
 
 void Recorder::BeginBatchIfNeeded() {
+  if (read_only_) throw RecorderError("recording '" + path_ + "' is open read-only");
   if (batch_open_) return;
   StepDone(begin_.get(), "BEGIN");
   batch_open_ = true;

@@ -118,10 +118,16 @@ class Recorder {
   enum class OpenMode {
     kCreate,  ///< a new database; refuses to overwrite an existing file
     kOpen,    ///< an existing recording (read and write)
+    /// An existing skein recording, opened SQLITE_OPEN_READONLY and never written (export): a
+    /// missing, empty or non-SQLite file, or a database without skein's tables, is refused with
+    /// "not a skein recording" and left unchanged. The Record* and SetMeta calls throw.
+    kReadOnly,
   };
 
-  /// Opens or creates `path`, sets journal_mode=WAL and synchronous=NORMAL and creates the schema.
-  /// @throws RecorderError if the file exists (kCreate), is missing (kOpen) or SQLite fails.
+  /// Opens or creates `path`, sets journal_mode=WAL and synchronous=NORMAL and creates the schema
+  /// (kReadOnly: opens it read-only and checks the schema instead).
+  /// @throws RecorderError if the file exists (kCreate), is missing (kOpen), is not a skein
+  /// recording (kReadOnly) or SQLite fails.
   Recorder(const std::string& path, OpenMode mode);
   /// Commits the open batch (best effort; errors are swallowed).
   ~Recorder();
@@ -159,12 +165,15 @@ class Recorder {
   internal::Statement Prepare(const char* sql) const;
   void BeginBatchIfNeeded();
   void StepDone(sqlite3_stmt* s, const char* what);
+  void OpenReadOnly();
   [[noreturn]] void Fail(const std::string& what) const;
+  [[noreturn]] void Refuse(const std::string& why) const;
 
   std::string path_;
   std::unique_ptr<sqlite3, internal::DbCloser> db_;  // declared first: closed last
   internal::Statement begin_, commit_, put_meta_, put_state_, put_input_, put_link_, put_event_;
   bool batch_open_ = false;
+  bool read_only_ = false;
 };
 
 }  // namespace skein::ground
