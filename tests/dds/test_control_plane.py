@@ -24,18 +24,6 @@ def domain(request):
     return DOMAINS[request.node.name]
 
 
-@pytest.fixture(scope="session")
-def build_dir():
-    """As conftest.py's, for the binaries these tests run."""
-    build = os.path.abspath(os.environ.get("SKEIN_BUILD_DIR", repo_path("build")))
-    for role in ("agent", "netem", "ground", "sim"):
-        try:
-            commands.binary(build, role)
-        except commands.LaunchError as e:
-            pytest.fail(f"{e} (set SKEIN_BUILD_DIR)")
-    return build
-
-
 def qos_without_security(tmp_path):
     """config/qos.yaml with DDS Security off: netem's own writer check is what is tested (under
     security the permissions already keep other identities off skein/netem_change)."""

@@ -31,18 +31,6 @@ def domain(request):
     return DOMAINS[request.node.name]
 
 
-@pytest.fixture(scope="session")
-def build_dir():
-    """As conftest.py's, for the binaries these tests run."""
-    build = os.path.abspath(os.environ.get("SKEIN_BUILD_DIR", repo_path("build")))
-    for role in ("agent", "netem", "ground", "sim"):
-        try:
-            commands.binary(build, role)
-        except commands.LaunchError as e:
-            pytest.fail(f"{e} (set SKEIN_BUILD_DIR)")
-    return build
-
-
 def run(build, domain, tmp_path, config, actions=(), **options):
     """A swarm run, not asserted ok (each test says what must have happened)."""
     result = run_swarm(SwarmOptions(config=config, build=build, qos=QOS, domain=domain,
