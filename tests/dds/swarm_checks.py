@@ -32,6 +32,11 @@ def _qos_for_tests():
 
 
 QOS = _qos_for_tests()
+# SKEIN_TEST_SECURED=skip (the asan test preset): the tests that need DDS Security are skipped, since
+# under the sanitizers Fast DDS 2.9's handshakes outlast its fixed ~4 s of retries and a secured
+# swarm does not start. The optimised build runs them.
+SECURED_SKIP = os.environ.get("SKEIN_TEST_SECURED") == "skip"
+SECURED_SKIP_REASON = "SKEIN_TEST_SECURED=skip: secured swarms do not start under the sanitizers"
 
 STATE_COLUMNS = ["step", "agent", "x", "y", "z", "vx", "vy", "vz"]
 

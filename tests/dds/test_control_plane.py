@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from skein_launch import SwarmOptions, commands, run_swarm, start_action
-from swarm_checks import QOS, SECURED_QOS, repo_path
+from swarm_checks import QOS, SECURED_QOS, SECURED_SKIP, SECURED_SKIP_REASON, repo_path
 
 # Away from conftest.py's and fault_support.py's domains.
 DOMAINS = {
@@ -117,6 +117,7 @@ def test_changes_are_authorised_validated_and_answered(build_dir, domain, tmp_pa
     assert alive_late > 0, "the unauthorised p = 0 took no link down"
 
 
+@pytest.mark.skipif(SECURED_SKIP, reason=SECURED_SKIP_REASON)
 def test_set_times_out_without_an_answer(build_dir, domain, tmp_path):
     # A change due long after the mission ends is never answered: set says so and exits 1. With
     # DDS Security on (config/qos.yaml): skein_netem_ctl must be allowed to read the answers.

@@ -9,8 +9,10 @@
 import json
 import subprocess
 
+import pytest
+
 from skein_launch import Supervisor, commands, start_action
-from swarm_checks import SECURED_QOS as QOS, compare_with_sim, repo_path
+from swarm_checks import SECURED_QOS as QOS, SECURED_SKIP, SECURED_SKIP_REASON, compare_with_sim, repo_path
 
 CONFIG = repo_path("config", "paper_switching_tau2.yaml")
 STEPS = 200
@@ -46,6 +48,7 @@ def assert_unaffected(build_dir, result, tmp_path, steps=STEPS):
     assert cmp.first_state_mismatch() is None, "the run equals skein-sim bit for bit"
 
 
+@pytest.mark.skipif(SECURED_SKIP, reason=SECURED_SKIP_REASON)
 def test_a_participant_without_credentials_reads_and_writes_nothing(swarm, build_dir, domain, tmp_path):
     logs = tmp_path / "inject"
     logs.mkdir()
@@ -76,6 +79,7 @@ def test_a_participant_without_credentials_reads_and_writes_nothing(swarm, build
     assert_unaffected(build_dir, result, tmp_path)
 
 
+@pytest.mark.skipif(SECURED_SKIP, reason=SECURED_SKIP_REASON)
 def test_agent_3s_certificate_cannot_publish_as_agent_2(swarm, build_dir, domain, tmp_path):
     # Agent 3's own access control refuses a writer in agent 2's partition.
     p = subprocess.run(inject_argv(build_dir, domain, "--identity", "skein_agent_3", "--name", "skein_agent_2",
