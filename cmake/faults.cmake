@@ -25,6 +25,10 @@ foreach(t lockstep_abort restart)
   set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 900 RUN_SERIAL TRUE
     ENVIRONMENT "SKEIN_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endforeach()
+# Under the sanitizers, Fast DDS 2.9 itself once aborted in teardown after netem's kill -9 (an
+# assertion in PDP::check_remote_participant_liveliness, with the agent's clear "netem is gone"
+# already logged): the asan preset leaves label nosan out; LockstepWatch's logic is unit-tested there.
+set_tests_properties(dds.lockstep_abort PROPERTIES LABELS "dds;nosan")
 # A flood of bad samples: counted, logged at a limited rate, and no real state lost.
 add_test(NAME dds.flood COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
   ${CMAKE_SOURCE_DIR}/tests/dds/test_flood.py)
