@@ -179,7 +179,11 @@ void Recorder::OpenReadOnly() {
     if (have.empty()) Refuse("is an SQLite database without skein's '" + table + "' table");
     for (const std::string& col : columns) {
       if (have.count(col) == 0) {
-        Refuse("is an SQLite database whose '" + table + "' table has no column '" + col + "'");
+        std::string why = "is an SQLite database whose '" + table;
+        why += "' table has no column '";
+        why += col;
+        why += "'";
+        Refuse(why);
       }
     }
   }

@@ -43,7 +43,7 @@ struct ResumeRequest {
 
 /// @throws ResumeRefused unless `rec` holds an unfinished mission of the same scenario and mode
 /// (realtime: one whose last step is not past).
-ResumePoint CheckResumable(const Recorder& rec, const ResumeRequest& request);
+ResumePoint CheckResumable(const Recorder& rec, const ResumeRequest& q);
 
 /// The detail of the "gap" event: "no recording from <t> (last state: step S) to <t> (the ground
 /// station was down)".

@@ -157,7 +157,7 @@ class QosParser : private internal::Reader {
   /// "" (the default PKI location) or a directory, resolved against base_dir_ if relative. It
   /// need not exist yet (skein-pki creates it), but must not be a file.
   std::string PkiDir(const Item& item) const {
-    const std::string text = String(item);
+    std::string text = String(item);
     if (text.empty()) return text;
     std::filesystem::path path(text);
     if (path.is_relative() && !base_dir_.empty()) path = base_dir_ / path;
