@@ -242,11 +242,21 @@ if(SKEIN_PY_MODULES_MISSING)
 endif()
 add_test(NAME launcher.unit COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
   ${CMAKE_SOURCE_DIR}/tests/launcher)
+# skein_dds_test(<name> [TIMEOUT s] [LABELS extra...]): tests/dds/test_<name>.py as ctest dds.<name>,
+# label dds (and the extra ones), run serially against this build's binaries.
+function(skein_dds_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "LABELS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 600)
+  endif()
+  list(PREPEND T_LABELS dds)
+  add_test(NAME dds.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+    ${CMAKE_SOURCE_DIR}/tests/dds/test_${name}.py)
+  set_tests_properties(dds.${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+    RUN_SERIAL TRUE ENVIRONMENT "SKEIN_BUILD_DIR=${CMAKE_BINARY_DIR}")
+endfunction()
 foreach(t lockstep_bitexact realtime bad_samples stale_and_dead config_errors uplink)
-  add_test(NAME dds.${t} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-    ${CMAKE_SOURCE_DIR}/tests/dds/test_${t}.py)
-  set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 600 RUN_SERIAL TRUE
-    ENVIRONMENT "SKEIN_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  skein_dds_test(${t})
 endforeach()
 # Real-time Crazyflie flights (about 4 minutes of wall time, however fast the build): the C++ they
 # run is covered under the sanitizers by skein_uplink_tests, so the asan preset leaves them out.

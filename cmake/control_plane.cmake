@@ -6,12 +6,8 @@ target_sources(skein_netem_lib PRIVATE netem/control_plane.cc)
 target_sources(skein_netem_tests PRIVATE tests/netem/control_plane_test.cc
   tests/netem/netem_change_test.cc)
 
-foreach(t control_plane netem_faults)
-  add_test(NAME dds.${t} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-    ${CMAKE_SOURCE_DIR}/tests/dds/test_${t}.py)
-  set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 900 RUN_SERIAL TRUE
-    ENVIRONMENT "SKEIN_BUILD_DIR=${CMAKE_BINARY_DIR}")
-endforeach()
+skein_dds_test(control_plane TIMEOUT 900)
+skein_dds_test(netem_faults TIMEOUT 900)
 
 # A raw NetemChange from any participant name, unvalidated: what a hostile participant can send.
 add_executable(skein-change-poke tests/netem/change_poke.cc)

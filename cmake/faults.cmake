@@ -19,18 +19,10 @@ add_executable(skein-fault-clock tests/dds/fault_clock.cc)
 target_link_libraries(skein-fault-clock PRIVATE skein_dds skein_warnings)
 
 # Real-process fault tests (pytest; each test a DDS domain of its own, set in its module).
-foreach(t lockstep_abort restart)
-  add_test(NAME dds.${t} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-    ${CMAKE_SOURCE_DIR}/tests/dds/test_${t}.py)
-  set_tests_properties(dds.${t} PROPERTIES LABELS dds TIMEOUT 900 RUN_SERIAL TRUE
-    ENVIRONMENT "SKEIN_BUILD_DIR=${CMAKE_BINARY_DIR}")
-endforeach()
 # Under the sanitizers, Fast DDS 2.9 itself once aborted in teardown after netem's kill -9 (an
 # assertion in PDP::check_remote_participant_liveliness, with the agent's clear "netem is gone"
 # already logged): the asan preset leaves label nosan out; LockstepWatch's logic is unit-tested there.
-set_tests_properties(dds.lockstep_abort PROPERTIES LABELS "dds;nosan")
+skein_dds_test(lockstep_abort TIMEOUT 900 LABELS nosan)
+skein_dds_test(restart TIMEOUT 900)
 # A flood of bad samples: counted, logged at a limited rate, and no real state lost.
-add_test(NAME dds.flood COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-  ${CMAKE_SOURCE_DIR}/tests/dds/test_flood.py)
-set_tests_properties(dds.flood PROPERTIES LABELS "dds;stress" TIMEOUT 600 RUN_SERIAL TRUE
-  ENVIRONMENT "SKEIN_BUILD_DIR=${CMAKE_BINARY_DIR}")
+skein_dds_test(flood LABELS stress)

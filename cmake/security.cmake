@@ -11,10 +11,7 @@ set_tests_properties(security.pki PROPERTIES LABELS security TIMEOUT 300
   ENVIRONMENT "SKEIN_BUILD_DIR=${CMAKE_BINARY_DIR}")
 # A secured swarm: no credentials => no data either way; agent 3's certificate cannot publish as
 # agent 2; with security off the old spoof checks still hold.
-add_test(NAME dds.security COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-  ${CMAKE_SOURCE_DIR}/tests/dds/test_security.py)
-set_tests_properties(dds.security PROPERTIES LABELS "dds;security" TIMEOUT 900 RUN_SERIAL TRUE
-  ENVIRONMENT "SKEIN_BUILD_DIR=${CMAKE_BINARY_DIR}")
+skein_dds_test(security TIMEOUT 900 LABELS security)
 
 # Participant identities in process (security off): the writer's partition names it, and a writer
 # that changes partition after discovery is unknown from then on.
