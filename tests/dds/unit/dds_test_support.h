@@ -1,17 +1,20 @@
 #pragma once
-// Helpers for the in-process DDS tests: settings on a test's own domain, and waiting for a
-// condition with a deadline.
+// Helpers for the in-process DDS tests: settings on a test's own domain, waiting for a condition
+// with a deadline, and a minimal state sample.
 
 #include <chrono>
+#include <cstdint>
 #include <thread>
 
 #include "skein/config/qos.h"
+#include "skein/dds/convert.h"
+#include "skein/dds/reports.h"
 
 namespace skein::dds::testing {
 
 /// UDP on `domain` (every test has its own: ctest runs tests in parallel). DDS Security off: these
 /// tests check the wiring inside one process, which security does not change, and need no PKI
-/// (the real-process tests, tests/dds, run secured).
+/// (tests/dds/test_security.py flies secured swarms).
 inline config::DdsSettings TestSettings(int domain) {
   config::DdsSettings s;
   s.domain_id = domain;
@@ -29,6 +32,14 @@ bool WaitUntil(F ready, std::chrono::milliseconds timeout = std::chrono::seconds
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return true;
+}
+
+/// Agent `id`'s state of `step`, zero otherwise, as on the wire.
+inline msg::AgentState State(int id, std::int64_t step) {
+  StateReport r;
+  r.agent_id = id;
+  r.step = step;
+  return ToMsg(r);
 }
 
 }  // namespace skein::dds::testing

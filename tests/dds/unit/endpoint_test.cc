@@ -14,17 +14,11 @@
 namespace skein::dds {
 namespace {
 
+using testing::State;
 using testing::TestSettings;
 using testing::WaitUntil;
 using StateWriter = Writer<msg::AgentStatePubSubType, msg::AgentState>;
 using StateReader = Reader<msg::AgentStatePubSubType, msg::AgentState>;
-
-msg::AgentState State(int id, std::int64_t step) {
-  StateReport r;
-  r.agent_id = id;
-  r.step = step;
-  return ToMsg(r);
-}
 
 config::DdsSettings WithDepth(int domain, int depth) {
   config::DdsSettings s = TestSettings(domain);

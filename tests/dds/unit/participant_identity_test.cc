@@ -15,17 +15,11 @@
 namespace skein::dds {
 namespace {
 
+using testing::State;
 using testing::TestSettings;
 using testing::WaitUntil;
 using StateWriter = Writer<msg::AgentStatePubSubType, msg::AgentState>;
 using StateReader = Reader<msg::AgentStatePubSubType, msg::AgentState>;
-
-msg::AgentState State(int id, std::int64_t step) {
-  StateReport r;
-  r.agent_id = id;
-  r.step = step;
-  return ToMsg(r);
-}
 
 // Writes step after step until the reader has taken one of `step` or later; returns its writer.
 std::string WriterOfNextSample(StateWriter& out, StateReader& in, std::int64_t* step) {
