@@ -110,7 +110,8 @@ set_target_properties(skein_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # --- DDS wiring shared by agent, netem and ground station (the only Fast DDS includes) ---------
 add_library(skein_dds common/src/dds/participant.cc common/src/dds/topics.cc common/src/dds/convert.cc
-  common/src/dds/link_dst_filter.cc common/src/dds/mission_wait.cc common/src/dds/state_check.cc)
+  common/src/dds/link_dst_filter.cc common/src/dds/mission_wait.cc common/src/dds/state_check.cc
+  common/src/dds/state_readers.cc)
 target_link_libraries(skein_dds PUBLIC skein_core skein_config skein_cli skein_msgs
   PRIVATE skein_warnings)
 add_library(skein::dds ALIAS skein_dds)

@@ -18,6 +18,7 @@
 #include "skein/dds/link_dst_filter.h"
 #include "skein/dds/lockstep_watch.h"
 #include "skein/dds/mission_wait.h"
+#include "skein/dds/state_readers.h"
 #include "skein/dds/topics.h"
 #include "skeinPubSubTypes.h"
 
@@ -25,7 +26,6 @@ namespace skein::agent {
 namespace {
 
 using StateWriter = dds::Writer<msg::AgentStatePubSubType, msg::AgentState>;
-using StateReader = dds::Reader<msg::AgentStatePubSubType, msg::AgentState>;
 using SampleReader = dds::Reader<msg::LinkSamplePubSubType, msg::LinkSample>;
 using ClockReader = dds::Reader<msg::ClockTickPubSubType, msg::ClockTick>;
 
@@ -35,6 +35,7 @@ constexpr double kReaderMatchTimeoutS = 10.0;  // before the first state: the re
 constexpr double kRejoinMatchTimeoutS = 3.0;   // a late (restarted) agent: its readers and netem
 constexpr double kRejoinListenMaxS = 2.0;      // ... and how long it listens for its neighbours
 constexpr auto kPoll = std::chrono::milliseconds(20);
+constexpr auto kAckTimeout = std::chrono::seconds(3);  // at the end, for the recorder (and netem)
 
 }  // namespace
 
@@ -46,12 +47,12 @@ class AgentNode::Impl {
         realtime_(opt.mode == cli::RunMode::kRealtime),
         timing_(dds::MakeQosTiming(spec, realtime_)),
         participant_(settings, dds::AgentParticipantName(opt.id)),
-        state_out_(participant_, dds::kStateTopic,
+        state_out_(participant_, dds::StateTopic(opt.id),
                    dds::MakeWriterQos(settings, dds::TopicKind::kState, timing_)),
         mission_in_(participant_, dds::kMissionTopic,
                     dds::MakeReaderQos(settings, dds::TopicKind::kMission, timing_)) {
     if (opt.no_netem) {
-      states_in_.emplace(participant_, dds::kStateTopic,
+      states_in_.emplace(participant_, NeighbourIds(),
                          dds::MakeReaderQos(settings, dds::TopicKind::kState, timing_));
     } else {
       samples_in_.emplace(
@@ -77,6 +78,10 @@ class AgentNode::Impl {
     core_.emplace(spec_, opt_.id);
     WaitForStateReaders();
     const int code = realtime_ ? RunRealtime() : RunLockstep();
+    if (!state_out_.WaitForAcknowledgments(kAckTimeout)) {
+      spdlog::warn("{} state readers did not acknowledge our last states within {} s",
+                   state_out_.matched(), std::chrono::seconds(kAckTimeout).count());
+    }
     LogFinalCounters();
     if (!opt_.stats_json.empty()) cli::WriteJsonFile(opt_.stats_json, StatsJson());
     return code;
@@ -237,10 +242,10 @@ class AgentNode::Impl {
   // The mission is flying already (this process was restarted, or is late): listen to the
   // neighbours' own states, following the mission's clock step by step, until every one has been
   // heard (at least RejoinListenNs, at most kRejoinListenMaxS), then take the next step due and
-  // re-estimate our lost state from them (agent/rejoin.h). They are read from skein/state directly
-  // (as in direct mode, with the same identity checks): netem relays nothing to an agent it
-  // declared dead until that agent publishes a state again, and we have none to publish yet.
-  // Control then uses netem's relays only. @returns false if the mission is over.
+  // re-estimate our lost state from them (agent/rejoin.h). They are read from the neighbours' state
+  // topics directly (as in direct mode, with the same identity checks): netem relays nothing to an
+  // agent it declared dead until that agent publishes a state again, and we have none to publish
+  // yet. Control then uses netem's relays only. @returns false if the mission is over.
   bool Rejoin() {
     const std::int64_t listen_ns = RejoinListenNs(period_ns_, cli::SecondsToNs(spec_.delays.t_m_s));
     const std::int64_t t0_rt = cli::NowRealtimeNs();
@@ -248,12 +253,12 @@ class AgentNode::Impl {
       return RejoinStep(mission_.start_time_ns, period_ns_, cli::NowRealtimeNs() + ahead_ns,
                         spec_.steps);
     };
-    std::optional<StateReader> own_reader;
-    StateReader* peers = states_in_ ? &*states_in_ : nullptr;
+    std::optional<dds::StateReaders> own_reader;
+    dds::StateReaders* peers = states_in_ ? &*states_in_ : nullptr;
     if (peers == nullptr) {
       try {
         own_reader.emplace(
-            participant_, dds::kStateTopic,
+            participant_, NeighbourIds(),
             dds::MakeReaderQos(participant_.settings(), dds::TopicKind::kState, timing_));
         peers = &*own_reader;
         cli::PollUntil([&] { return peers->matched() >= core_->degree(); },
@@ -300,6 +305,11 @@ class AgentNode::Impl {
         used == 0 ? " (none heard: the mission's initial state)" : "", x.pos[0], x.pos[1],
         x.pos[2]);
     return true;
+  }
+
+  // The base graph's neighbours: the agents whose states this agent reads directly.
+  std::vector<int> NeighbourIds() const {
+    return dds::NeighbourIds(core::Topology(spec_.num_agents, spec_.edges), opt_.id);
   }
 
   std::uint64_t deadline_misses() const {
@@ -354,7 +364,7 @@ class AgentNode::Impl {
   StateWriter state_out_;
   dds::MissionReader mission_in_;
   std::optional<SampleReader> samples_in_;
-  std::optional<StateReader> states_in_;
+  std::optional<dds::StateReaders> states_in_;
   std::optional<ClockReader> clock_in_;
   dds::MissionInfo mission_;
   std::optional<AgentCore> core_;

@@ -28,8 +28,9 @@ core::SampleVerdict CheckRelayedSample(const AcceptanceContext& ctx, std::string
                                        const dds::RelayedSample& s, std::int64_t now_step,
                                        int lookahead_steps);
 
-/// Direct mode (no netem): a peer's state read from skein/state. nullopt for a sample that is not
-/// ours to use and is no attack (our own state, a state of an agent that is not our neighbour).
+/// Direct mode (no netem): a peer's state read from its state topic (skein/state/<j>). nullopt for
+/// a sample that is not ours to use and is no attack (our own state, a state of an agent that is
+/// not our neighbour).
 std::optional<core::SampleVerdict> CheckPeerState(const AcceptanceContext& ctx,
                                                   std::string_view writer,
                                                   const dds::StateReport& s, std::int64_t now_step,

@@ -7,7 +7,7 @@ target_sources(skein_netem_tests PRIVATE tests/netem/control_plane_test.cc
   tests/netem/netem_change_test.cc)
 
 skein_dds_test(control_plane TIMEOUT 900)
-skein_dds_test(netem_faults TIMEOUT 900)
+skein_dds_test(netem_faults TIMEOUT 900 LABELS long)  # label long: cmake/faults.cmake
 
 # A raw NetemChange from any participant name, unvalidated: what a hostile participant can send.
 add_executable(skein-change-poke tests/netem/change_poke.cc)

@@ -23,6 +23,8 @@ target_link_libraries(skein-fault-clock PRIVATE skein_dds skein_warnings)
 # assertion in PDP::check_remote_participant_liveliness, with the agent's clear "netem is gone"
 # already logged): the asan preset leaves label nosan out; LockstepWatch's logic is unit-tested there.
 skein_dds_test(lockstep_abort TIMEOUT 900 LABELS nosan)
-skein_dds_test(restart TIMEOUT 900)
+# Label long: minutes of flight each; the asan preset leaves them out (ctest --test-dir build-asan
+# -L long runs them there).
+skein_dds_test(restart TIMEOUT 900 LABELS long)
 # A flood of bad samples: counted, logged at a limited rate, and no real state lost.
 skein_dds_test(flood LABELS stress)

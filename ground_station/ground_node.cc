@@ -198,7 +198,7 @@ int RunGround(const GroundOptions& o) {
   const dds::QosTiming timing = dds::MakeQosTiming(spec, run.realtime);
   MissionWriter mission_out(participant, dds::kMissionTopic,
                             dds::MakeWriterQos(qos.settings, dds::TopicKind::kMission, timing));
-  StateReader states_in(participant, dds::kStateTopic,
+  StateReader states_in(participant, dds::AllAgentIds(spec.num_agents),
                         dds::MakeRecorderQos(qos.settings, dds::TopicKind::kState, timing));
   LinkReader links_in(participant, dds::kLinkStatusTopic,
                       dds::MakeRecorderQos(qos.settings, dds::TopicKind::kLinkStatus, timing));

@@ -122,8 +122,10 @@ End Receive(double timeout_s, RecordingSession* session, LiveView* live, Recorde
     if (live->mission_over(now) || (clock.watch != nullptr && clock.watch->finished())) {
       // Wait a little for the last steps' link status, then close whatever is left; the grace
       // starts again while states still come in (a backlog behind a flood is still being taken).
+      // Every step closed is not enough: netem's tick can overtake an agent's final state.
       if (!over_at || took) over_at = now;
-      if (live->steps_closed() == live->num_steps() || now - *over_at >= kDrainGraceS) {
+      if ((live->steps_closed() == live->num_steps() && live->all_finished()) ||
+          now - *over_at >= kDrainGraceS) {
         return End::kFinished;
       }
     }

@@ -17,11 +17,12 @@
 #include "skein/dds/endpoint.h"
 #include "skein/dds/lockstep_watch.h"
 #include "skein/dds/reports.h"
+#include "skein/dds/state_readers.h"
 #include "skeinPubSubTypes.h"
 
 namespace skein::ground {
 
-using StateReader = dds::Reader<msg::AgentStatePubSubType, msg::AgentState>;
+using StateReader = dds::StateReaders;
 using LinkReader = dds::Reader<msg::LinkStatusPubSubType, msg::LinkStatus>;
 using ClockReader = dds::Reader<msg::ClockTickPubSubType, msg::ClockTick>;
 

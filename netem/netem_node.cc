@@ -28,13 +28,13 @@
 #include "skein/dds/endpoint.h"
 #include "skein/dds/mission_wait.h"
 #include "skein/dds/state_check.h"
+#include "skein/dds/state_readers.h"
 #include "skein/dds/topics.h"
 #include "skeinPubSubTypes.h"
 
 namespace skein::netem {
 namespace {
 
-using StateReader = dds::Reader<msg::AgentStatePubSubType, msg::AgentState>;
 using ChangeReader = dds::Reader<msg::NetemChangePubSubType, msg::NetemChange>;
 using ChangeWriter = dds::Writer<msg::NetemChangePubSubType, msg::NetemChange>;
 using ConfigReader = dds::Reader<msg::NetemConfigPubSubType, msg::NetemConfig>;
@@ -74,7 +74,7 @@ class NetemNode::Impl {
         admission_(spec.num_agents),
         timing_(dds::MakeQosTiming(spec, realtime_)),
         participant_(settings, dds::kNetemParticipantName),
-        state_in_(participant_, dds::kStateTopic,
+        state_in_(participant_, dds::AllAgentIds(spec.num_agents),
                   dds::MakeReaderQos(settings, dds::TopicKind::kState, timing_)),
         mission_in_(participant_, dds::kMissionTopic,
                     dds::MakeReaderQos(settings, dds::TopicKind::kMission, timing_)),
@@ -121,6 +121,10 @@ class NetemNode::Impl {
     if (!mission) return cli::StopRequested() ? cli::kExitOk : cli::kExitFailure;
     mission_ = *mission;
     const int code = realtime_ ? RunRealtime() : RunLockstep();
+    // The recorder may lag behind a fast run: what it has not acknowledged would die with us.
+    if (!status_out_.WaitForAcknowledgments(std::chrono::seconds(3))) {
+      spdlog::warn("the link-status readers did not acknowledge the last statuses within 3 s");
+    }
     if (!opt_.stats_json.empty()) cli::WriteJsonFile(opt_.stats_json, StatsJson());
     return code;
   }
@@ -521,7 +525,7 @@ class NetemNode::Impl {
   std::optional<Liveness> liveness_;  // realtime
   dds::QosTiming timing_;
   dds::Participant participant_;
-  StateReader state_in_;
+  dds::StateReaders state_in_;
   dds::MissionReader mission_in_;
   ChangeReader change_in_;
   ConfigWriter config_out_;

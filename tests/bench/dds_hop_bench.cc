@@ -2,8 +2,9 @@
 // QoS file and the same transport, it measures three cases, one after the other:
 //
 //   raw        publisher process ("skein_agent_1") -> subscriber process ("skein_agent_2"), both on
-//              skein/state: one DDS hop.
-//   relay_d0   publisher ("skein_agent_1", skein/state) -> a real `skein-netem --mode realtime` ->
+//              skein/state/1: one DDS hop.
+//   relay_d0   publisher ("skein_agent_1", skein/state/1) -> a real `skein-netem --mode realtime`
+//   ->
 //              subscriber ("skein_agent_2", skein/link_sample through the ContentFilteredTopic
 //              dst = 2). Scenario: 2 agents, link 1-2, Bernoulli p = 1, channel delay fixed 0
 //              steps.
@@ -141,7 +142,7 @@ void AddHopBenchOptions(CLI::App& app, HopBenchOptions* o) {
   app.add_option("--role", o->role, "pub or sub: run as the publisher or the subscriber")
       ->check(CLI::IsMember({"pub", "sub"}))
       ->group(internal);
-  app.add_option("--case", o->sub_case, "sub: raw (skein/state) or relay (skein/link_sample)")
+  app.add_option("--case", o->sub_case, "sub: raw (skein/state/1) or relay (skein/link_sample)")
       ->capture_default_str()
       ->check(CLI::IsMember({"raw", "relay"}))
       ->group(internal);
@@ -318,7 +319,7 @@ void RequireForRole(bool given, const std::string& option) {
 int RunPublisher(const HopBenchOptions& o, const config::DdsSettings& settings) {
   RequireForRole(o.count > 0 && o.start_time_ns > 0, "pub needs --count and --start-time-ns");
   dds::Participant participant(settings, dds::AgentParticipantName(kPublisherId));
-  StateWriter out(participant, dds::kStateTopic,
+  StateWriter out(participant, dds::StateTopic(kPublisherId),
                   dds::MakeWriterQos(settings, dds::TopicKind::kState, ChildTiming(o)));
   if (!WaitUntil(kMatchTimeoutS, [&] { return out.matched() >= 1; })) {
     spdlog::error("no state reader matched");
@@ -358,7 +359,7 @@ struct Record {
   double delay_s = 0.0;
 };
 
-// Reads agent 1's samples (raw: skein/state; relay: skein/link_sample with dst = 2, from netem)
+// Reads agent 1's samples (raw: skein/state/1; relay: skein/link_sample with dst = 2, from netem)
 // until the last step arrives or the stream goes quiet, and writes one Record per line to --out.
 int RunSubscriber(const HopBenchOptions& o, const config::DdsSettings& settings) {
   RequireForRole(o.count > 0 && !o.ready_path.empty() && !o.out_path.empty(),
@@ -380,7 +381,7 @@ int RunSubscriber(const HopBenchOptions& o, const config::DdsSettings& settings)
       return cli::kExitFailure;
     }
   } else {
-    states.emplace(participant, dds::kStateTopic,
+    states.emplace(participant, dds::StateTopic(kPublisherId),
                    dds::MakeReaderQos(settings, dds::TopicKind::kState, timing));
   }
   std::ofstream(o.ready_path) << "ready\n";

@@ -1,15 +1,16 @@
 // skein-inject: a hostile or broken peer for the DDS tests. Publishes crafted AgentState samples
-// on the state topic under a participant name of its choosing: spoofed (claims another agent's
-// id), non-finite, from the future, unknown id. With DDS Security it presents the certificate of
-// a chosen identity (--identity), or none (--identity none: an unauthenticated participant), and
-// can put its writer in another identity's partition (--partition, which the local access control
-// refuses) or move it there after creation (--repartition), as a middleware patched to skip its
-// local access checks would. `--kind listen` writes nothing and
-// counts what it can read on every skein topic.
+// on an agent's state topic (the claimed agent's, or --topic-of's) under a participant name of its
+// choosing: spoofed (claims another agent's id), non-finite, from the future, unknown id. With DDS
+// Security it presents the certificate of a chosen identity (--identity), or none (--identity none:
+// an unauthenticated participant), and can put its writer in another identity's partition
+// (--partition, which the local access control refuses) or move it there after creation
+// (--repartition), as a middleware patched to skip its local access checks would. `--kind listen`
+// writes nothing and counts what it can read on every skein topic.
 
 #include <atomic>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
@@ -22,6 +23,7 @@
 #include "skein/cli/stop.h"
 #include "skein/dds/convert.h"
 #include "skein/dds/endpoint.h"
+#include "skein/dds/state_readers.h"
 #include "skein/dds/topics.h"
 #include "skeinPubSubTypes.h"
 
@@ -38,6 +40,8 @@ struct InjectOptions {
   std::string partition;
   std::string repartition;
   int claim = 2;
+  std::optional<int> topic_of;  // the agent whose state topic to write on (default: claim)
+  int listen_agents = 16;
   double duration_s = 10.0;
   double rate_hz = 20.0;
   std::string report_path;
@@ -45,10 +49,10 @@ struct InjectOptions {
 
 // Every topic this peer can try to read, with what it has taken.
 struct Listeners {
-  explicit Listeners(sdds::Participant& p, const skein::config::DdsSettings& s) {
+  Listeners(sdds::Participant& p, const skein::config::DdsSettings& s, int agents) {
     const sdds::QosTiming t{0.2, 0.4, false};
     using sdds::TopicKind;
-    state.emplace(p, sdds::kStateTopic, sdds::MakeRecorderQos(s, TopicKind::kState, t));
+    state.emplace(p, sdds::AllAgentIds(agents), sdds::MakeRecorderQos(s, TopicKind::kState, t));
     sample.emplace(p, sdds::kLinkSampleTopic, sdds::MakeRecorderQos(s, TopicKind::kLinkSample, t));
     status.emplace(p, sdds::kLinkStatusTopic, sdds::MakeRecorderQos(s, TopicKind::kLinkStatus, t));
     mission.emplace(p, sdds::kMissionTopic, sdds::MakeRecorderQos(s, TopicKind::kMission, t));
@@ -63,7 +67,7 @@ struct Listeners {
         ++(*by)[std::string(topic) + " <- " + std::string(r.writer)];
       };
     };
-    state->TakeEach(count(sdds::kStateTopic));
+    state->TakeEach(count(kStatesLabel));
     sample->TakeEach(count(sdds::kLinkSampleTopic));
     status->TakeEach(count(sdds::kLinkStatusTopic));
     mission->TakeEach(count(sdds::kMissionTopic));
@@ -74,7 +78,9 @@ struct Listeners {
   /// "topic <- writer identity": the same counts by who wrote them.
   const std::map<std::string, std::uint64_t>& by_writer() const { return by_writer_; }
 
-  std::optional<sdds::Reader<skein::msg::AgentStatePubSubType, skein::msg::AgentState>> state;
+  // Every agent's state topic, counted together as "skein/state".
+  static constexpr const char* kStatesLabel = "skein/state";
+  std::optional<sdds::StateReaders> state;
   std::optional<sdds::Reader<skein::msg::LinkSamplePubSubType, skein::msg::LinkSample>> sample;
   std::optional<sdds::Reader<skein::msg::LinkStatusPubSubType, skein::msg::LinkStatus>> status;
   std::optional<sdds::Reader<skein::msg::MissionPubSubType, skein::msg::Mission>> mission;
@@ -114,7 +120,7 @@ int Inject(const InjectOptions& o) {
                            {"secured", dds.settings.security.enabled}};
   const std::int64_t end = cli::NowMonotonicNs() + cli::SecondsToNs(o.duration_s);
   if (o.kind == "listen") {
-    Listeners in(participant, dds.settings);
+    Listeners in(participant, dds.settings, o.listen_agents);
     while (!cli::StopRequested() && cli::NowMonotonicNs() < end) {
       in.Poll();
       cli::SleepForSeconds(0.05);
@@ -130,7 +136,7 @@ int Inject(const InjectOptions& o) {
   }
   if (!o.partition.empty()) Repartition(participant, o.partition);
   sdds::Writer<skein::msg::AgentStatePubSubType, skein::msg::AgentState> out(
-      participant, sdds::kStateTopic,
+      participant, sdds::StateTopic(o.topic_of.value_or(o.claim)),
       sdds::MakeWriterQos(dds.settings, sdds::TopicKind::kState, {0.2, 0.4, false}));
   if (!o.repartition.empty()) Repartition(participant, o.repartition);
   const auto make = [](int id, std::int64_t step) {
@@ -178,6 +184,12 @@ void AddInjectOptions(CLI::App& app, InjectOptions* o) {
   app.add_option("--repartition", o->repartition,
                  "after creating the writer, move it to this partition (another identity's)");
   app.add_option("--claim", o->claim, "agent id the samples claim to be")->capture_default_str();
+  app.add_option("--topic-of", o->topic_of,
+                 "write on this agent's state topic (default: the claimed agent's)")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--listen-agents", o->listen_agents, "--kind listen: read agents 1..N's states")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8192));
   app.add_option("--duration", o->duration_s, "seconds to keep publishing")
       ->capture_default_str()
       ->check(skein::cli::Positive());

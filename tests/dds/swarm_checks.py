@@ -1,6 +1,8 @@
 """What the DDS tests share: the repository's paths (and the skein_launch package on sys.path), and
 the comparison of a run's recording (exported to CSV) with skein-sim's reference run of the same
 scenario, row for row and digit for digit."""
+import atexit
+import contextlib
 import csv
 import dataclasses
 import os
@@ -28,7 +30,13 @@ def _qos_for_tests():
     fd, path = tempfile.mkstemp(prefix="skein_qos_insecure_", suffix=".yaml")
     with os.fdopen(fd, "w", encoding="utf-8") as f:
         f.write(text.replace("  enabled: true ", "  enabled: false", 1))
+    atexit.register(_remove_quietly, path)  # one copy per pytest process, gone when it ends
     return path
+
+
+def _remove_quietly(path):
+    with contextlib.suppress(FileNotFoundError):
+        os.remove(path)
 
 
 QOS = _qos_for_tests()

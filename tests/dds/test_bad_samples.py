@@ -24,8 +24,10 @@ VERDICTS = ("spoofed", "non_finite", "unknown_id", "future")
 
 
 def inject_argv(build, domain, kind, name, identity, claim):
+    # On the certificate's own state topic: the only one its permissions let it write.
+    own_topic = identity.rsplit("_", 1)[1]
     return [commands.binary(build, "inject"), "--qos", QOS, "--domain", str(domain), "--duration", str(INJECT_S),
-            "--kind", kind, "--name", name, "--identity", identity, "--claim", str(claim)]
+            "--kind", kind, "--name", name, "--identity", identity, "--claim", str(claim), "--topic-of", own_topic]
 
 
 def test_bad_samples_are_rejected_and_never_used(swarm, build_dir, domain, tmp_path):

@@ -1,9 +1,9 @@
 """DDS Security in a real swarm (lockstep, compared with skein-sim bit for bit):
 (a) a participant without credentials can neither read nor write any skein topic;
-(b) agent 3's certificate cannot publish states as agent 2: a writer in agent 2's partition is refused
-    by agent 3's own access control, and one moved there behind its back (a patched middleware) is
-    refused by every reader when it joins the swarm, so nothing it writes arrives and the run is
-    unaffected;
+(b) agent 3's certificate cannot publish states as agent 2: a writer on agent 2's state topic, or in
+    agent 2's partition, is refused by agent 3's own access control, and one moved to agent 2's
+    partition behind its back (a patched middleware) is refused by every reader when it joins the
+    swarm, so nothing it writes arrives and the run is unaffected;
 (c) with `security: off` the old defences still hold (spoofed, non-finite, unknown and future states
     are rejected and never used), and every process says loudly that security is off."""
 import json
@@ -81,11 +81,17 @@ def test_a_participant_without_credentials_reads_and_writes_nothing(swarm, build
 
 @pytest.mark.skipif(SECURED_SKIP, reason=SECURED_SKIP_REASON)
 def test_agent_3s_certificate_cannot_publish_as_agent_2(swarm, build_dir, domain, tmp_path):
-    # Agent 3's own access control refuses a writer in agent 2's partition.
-    p = subprocess.run(inject_argv(build_dir, domain, "--identity", "skein_agent_3", "--name", "skein_agent_2",
-                                   "--partition", "skein_agent_2", "--kind", "spoofed", duration_s=1),
+    # Agent 3's own access control refuses a writer on agent 2's state topic...
+    p = subprocess.run(inject_argv(build_dir, domain, "--identity", "skein_agent_3", "--name", "skein_agent_3",
+                                   "--kind", "spoofed", "--claim", "2", duration_s=1),
                        stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=START_TIMEOUT_S)
-    assert p.returncode != 0 and "cannot create DDS writer" in p.stderr, p.stderr
+    assert p.returncode != 0 and "cannot create DDS writer on skein/state/2" in p.stderr, p.stderr
+    # ... and one on its own topic in agent 2's partition.
+    p = subprocess.run(inject_argv(build_dir, domain, "--identity", "skein_agent_3", "--name", "skein_agent_2",
+                                   "--partition", "skein_agent_2", "--kind", "spoofed", "--topic-of", "3",
+                                   duration_s=1),
+                       stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=START_TIMEOUT_S)
+    assert p.returncode != 0 and "cannot create DDS writer on skein/state/3" in p.stderr, p.stderr
 
     # A patched middleware would skip that check: the impostor creates its writer in agent 3's
     # partition and moves it to agent 2's before anyone discovers it, then joins the running swarm.
@@ -93,7 +99,8 @@ def test_agent_3s_certificate_cannot_publish_as_agent_2(swarm, build_dir, domain
     # refuses to match, so none of its samples arrives anywhere.
     report = tmp_path / "impostor.json"
     impostor = inject_argv(build_dir, domain, "--identity", "skein_agent_3", "--name", "skein_agent_2",
-                           "--repartition", "skein_agent_2", "--kind", "all", "--claim", "2", report=report)
+                           "--repartition", "skein_agent_2", "--kind", "all", "--claim", "2", "--topic-of", "3",
+                           report=report)
     result = swarm(CONFIG, steps=IMPOSTOR_STEPS, qos=QOS,
                    actions=[start_action("impostor", impostor, after_s=JOIN_AFTER_S)])
     assert "impostor" in result.ends, "the impostor was started"

@@ -6,10 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <future>
 #include <map>
+#include <thread>
 
 #include "../dds/unit/dds_test_support.h"
+#include "skein/cli/clock.h"
 #include "skein/dds/convert.h"
+#include "skein/dds/lockstep_watch.h"
 #include "skein/dds/topics.h"
 
 namespace skein::ground {
@@ -18,6 +22,7 @@ namespace {
 namespace sdds = skein::dds;
 using StateWriter = sdds::Writer<msg::AgentStatePubSubType, msg::AgentState>;
 using LinkWriter = sdds::Writer<msg::LinkStatusPubSubType, msg::LinkStatus>;
+using ClockWriter = sdds::Writer<msg::ClockTickPubSubType, msg::ClockTick>;
 
 core::SwarmSpec TwoAgents() {
   core::SwarmSpec s;
@@ -44,15 +49,17 @@ TEST(RecordingSessionTest, RecordsTheSwarmAndRefusesAForgery) {
   std::filesystem::remove(db);
 
   sdds::Participant ground(s, sdds::kGroundParticipantName);
-  StateReader states(ground, sdds::kStateTopic,
+  StateReader states(ground, sdds::AllAgentIds(2),
                      sdds::MakeRecorderQos(s, sdds::TopicKind::kState, timing));
   LinkReader links(ground, sdds::kLinkStatusTopic,
                    sdds::MakeRecorderQos(s, sdds::TopicKind::kLinkStatus, timing));
   sdds::Participant a1(s, sdds::AgentParticipantName(1)), a2(s, sdds::AgentParticipantName(2));
   sdds::Participant netem(s, sdds::kNetemParticipantName), forger(s, "skein_inject");
   const auto state_qos = sdds::MakeWriterQos(s, sdds::TopicKind::kState, timing);
-  StateWriter out1(a1, sdds::kStateTopic, state_qos), out2(a2, sdds::kStateTopic, state_qos);
-  StateWriter forged(forger, sdds::kStateTopic, state_qos);
+  StateWriter out1(a1, sdds::StateTopic(1), state_qos), out2(a2, sdds::StateTopic(2), state_qos);
+  // Without security anyone may write on agent 1's topic: the recorder checks the writer's
+  // identity.
+  StateWriter forged(forger, sdds::StateTopic(1), state_qos);
   LinkWriter link_out(netem, sdds::kLinkStatusTopic,
                       sdds::MakeWriterQos(s, sdds::TopicKind::kLinkStatus, timing));
   // Both sides of every match: a sample written before its writer has matched the reader is lost.
@@ -104,6 +111,72 @@ TEST(RecordingSessionTest, RecordsTheSwarmAndRefusesAForgery) {
   EXPECT_EQ(live.counters()[core::SampleVerdict::kSpoofed], 4u);
   EXPECT_EQ(live.counters()[core::SampleVerdict::kAccepted], 8u + 3u);
   EXPECT_EQ(live.drops(), 0u);
+  EXPECT_TRUE(live.all_finished());
+}
+
+// Lockstep: netem's "finished" tick may overtake an agent's final state (another writer, another
+// path). The ground station used to end as soon as every step was closed and the tick was in, and
+// reported the agent unfinished; it now waits (kDrainGraceS) for the final states too.
+TEST(RecordingSessionTest, NetemsFinishedTickDoesNotCutOffAFinalStateStillOnItsWay) {
+  const config::DdsSettings s = sdds::testing::TestSettings(132);
+  const core::SwarmSpec spec = TwoAgents();
+  const sdds::QosTiming timing = sdds::MakeQosTiming(spec, false);
+  const std::string db = ::testing::TempDir() + "/recording_session_finish_test.sqlite";
+  std::filesystem::remove(db);
+
+  sdds::Participant ground(s, sdds::kGroundParticipantName);
+  StateReader states(ground, sdds::AllAgentIds(2),
+                     sdds::MakeRecorderQos(s, sdds::TopicKind::kState, timing));
+  LinkReader links(ground, sdds::kLinkStatusTopic,
+                   sdds::MakeRecorderQos(s, sdds::TopicKind::kLinkStatus, timing));
+  ClockReader clock(ground, sdds::kClockTopic,
+                    sdds::MakeReaderQos(s, sdds::TopicKind::kClock, timing));
+  sdds::Participant a1(s, sdds::AgentParticipantName(1)), a2(s, sdds::AgentParticipantName(2));
+  sdds::Participant netem(s, sdds::kNetemParticipantName);
+  const auto state_qos = sdds::MakeWriterQos(s, sdds::TopicKind::kState, timing);
+  StateWriter out1(a1, sdds::StateTopic(1), state_qos), out2(a2, sdds::StateTopic(2), state_qos);
+  LinkWriter link_out(netem, sdds::kLinkStatusTopic,
+                      sdds::MakeWriterQos(s, sdds::TopicKind::kLinkStatus, timing));
+  ClockWriter clock_out(netem, sdds::kClockTopic,
+                        sdds::MakeWriterQos(s, sdds::TopicKind::kClock, timing));
+  ASSERT_TRUE(sdds::testing::WaitUntil([&] {
+    return states.matched() >= 2 && links.matched() >= 1 && clock.matched() >= 1 &&
+           out1.matched() >= 1 && out2.matched() >= 1 && link_out.matched() >= 1 &&
+           clock_out.matched() >= 1;
+  }));
+
+  Recorder rec(db, Recorder::OpenMode::kCreate);
+  LiveView live(spec, 2.0, cli::NowMonotonicS());
+  RecordingSession session(spec, &rec, &live);
+  const core::Topology topo(spec.num_agents, spec.edges);
+  for (int t = 0; t <= spec.steps; ++t) {
+    ASSERT_TRUE(out1.Write(State(1, t, 10.0 + t, t == spec.steps)));
+    if (t < spec.steps) {
+      ASSERT_TRUE(out2.Write(State(2, t, 20.0 + t, false)));
+      core::NetworkRealization r;
+      r.step = t;
+      r.link_alive = {1};
+      r.channel_delay = {0, 0};
+      msg::LinkStatus m;
+      sdds::MakeLinkStatus(topo, r, &m);
+      ASSERT_TRUE(link_out.Write(m));
+    }
+  }
+  sdds::ClockTickReport finished;
+  finished.step = spec.steps;
+  finished.finished = true;
+  ASSERT_TRUE(clock_out.Write(sdds::ToMsg(finished)));
+
+  sdds::LockstepWatch watch(cli::SecondsToNs(30.0), cli::NowMonotonicNs());
+  auto receiving = std::async(std::launch::async, [&] {
+    return Receive(20.0, &session, &live, &rec, &states, &links, {&clock, &watch});
+  });
+  // Agent 2's final state, well after the tick and every step's states and links.
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  ASSERT_TRUE(out2.Write(State(2, spec.steps, 20.0 + static_cast<double>(spec.steps), true)));
+  EXPECT_EQ(receiving.get(), End::kFinished);
+  EXPECT_TRUE(watch.finished());
+  EXPECT_TRUE(live.unfinished_agents().empty()) << "agent 2's final state was cut off";
   EXPECT_TRUE(live.all_finished());
 }
 

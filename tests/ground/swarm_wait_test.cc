@@ -57,7 +57,7 @@ TEST(SwarmWaitTest, ARealSwarmMatches) {
   sdds::Participant ground(s, sdds::kGroundParticipantName);
   MissionWriter mission(ground, sdds::kMissionTopic,
                         sdds::MakeWriterQos(s, sdds::TopicKind::kMission, timing));
-  StateReader states(ground, sdds::kStateTopic,
+  StateReader states(ground, sdds::AllAgentIds(2),
                      sdds::MakeRecorderQos(s, sdds::TopicKind::kState, timing));
   LinkReader links(ground, sdds::kLinkStatusTopic,
                    sdds::MakeRecorderQos(s, sdds::TopicKind::kLinkStatus, timing));
@@ -75,8 +75,9 @@ TEST(SwarmWaitTest, ARealSwarmMatches) {
     mission_in.push_back(std::make_unique<sdds::MissionReader>(
         *peers.back(), sdds::kMissionTopic,
         sdds::MakeReaderQos(s, sdds::TopicKind::kMission, timing)));
-    states_out.push_back(std::make_unique<StateWriter>(
-        *peers.back(), sdds::kStateTopic, sdds::MakeWriterQos(s, sdds::TopicKind::kState, timing)));
+    states_out.push_back(
+        std::make_unique<StateWriter>(*peers.back(), sdds::StateTopic(id),
+                                      sdds::MakeWriterQos(s, sdds::TopicKind::kState, timing)));
   }
   EXPECT_FALSE(WaitForSwarm(want, have, 0.5));  // netem missing
   sdds::Participant netem(s, sdds::kNetemParticipantName);

@@ -65,7 +65,8 @@ def publishes(made, identity):
 
 def test_each_identity_publishes_only_its_topics_in_its_own_partition(made):
     agent = publishes(made, "skein_agent_2")
-    assert "<topic>skein/state</topic>" in agent and "skein/mission" not in agent
+    # Its own state topic, no other agent's (no wildcard).
+    assert "<topic>skein/state/2</topic>" in agent and agent.count("<topic>") == 1, agent
     assert "<partition>skein_agent_2</partition>" in agent and "*" not in agent
     assert "skein/mission" in publishes(made, "skein_ground")
     assert "skein/netem_change" in publishes(made, "skein_ground")

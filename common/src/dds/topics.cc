@@ -80,10 +80,10 @@ config::DdsSettings Deepened(const config::DdsSettings& s, TopicKind kind) {
 
 }  // namespace
 
+std::string StateTopic(int agent_id) { return kStateTopicPrefix + std::to_string(agent_id); }
+
 int KeyedCount(TopicKind kind, const QosTiming& t) {
   switch (kind) {
-    case TopicKind::kState:
-      return t.agents;
     case TopicKind::kLinkSample:
       return t.channels;
     default:

@@ -1,6 +1,6 @@
 // The DDS wiring in one process: the link-sample content filter against payloads serialised by the
-// fastddsgen-generated type support, and the resource limits against Fast DDS itself (a writer
-// must accept one keyed instance per agent of a 64-agent swarm, and a reader must deliver them).
+// fastddsgen-generated type support, the resource limits against Fast DDS itself, and the per-agent
+// state topics behind one StateReaders (64 agents' states must all get through).
 
 #include <gtest/gtest.h>
 
@@ -14,6 +14,7 @@
 #include "skein/dds/endpoint.h"
 #include "skein/dds/link_dst_filter.h"
 #include "skein/dds/participant.h"
+#include "skein/dds/state_readers.h"
 #include "skein/dds/topics.h"
 #include "skeinPubSubTypes.h"
 
@@ -112,8 +113,9 @@ TEST(ResourceLimits, SizedFromTheSwarm) {
   EXPECT_EQ(CalcResourceLimits(q, 4).max_samples_per_instance, 400);
 }
 
-// Before the limits were sized, Fast DDS's default of 10 instances refused the 11th agent's state.
-TEST(ResourceLimits, A64AgentSwarmsStatesAllGetThrough) {
+// One reader per agent topic behind one StateReaders: 64 agents' states all get through, and one
+// wait wakes for any of them.
+TEST(StateReaders, A64AgentSwarmsStatesAllGetThrough) {
   config::DdsSettings settings;
   settings.domain_id = 76;
   settings.transport = config::DdsSettings::Transport::kUdp;
@@ -122,20 +124,25 @@ TEST(ResourceLimits, A64AgentSwarmsStatesAllGetThrough) {
   spec.num_agents = 64;
   const QosTiming timing = MakeQosTiming(spec, false);
   Participant p(settings, "skein_dds_wiring_test");
-  Reader<msg::AgentStatePubSubType, msg::AgentState> in(
-      p, kStateTopic, MakeReaderQos(settings, TopicKind::kState, timing));
-  Writer<msg::AgentStatePubSubType, msg::AgentState> out(
-      p, kStateTopic, MakeWriterQos(settings, TopicKind::kState, timing));
+  StateReaders in(p, AllAgentIds(64), MakeReaderQos(settings, TopicKind::kState, timing));
+  ASSERT_EQ(in.size(), 64u);
+  using StateWriter = Writer<msg::AgentStatePubSubType, msg::AgentState>;
+  std::vector<std::unique_ptr<StateWriter>> out;
+  for (int id = 1; id <= 64; ++id) {
+    out.push_back(std::make_unique<StateWriter>(
+        p, StateTopic(id), MakeWriterQos(settings, TopicKind::kState, timing)));
+  }
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (out.matched() < 1 && std::chrono::steady_clock::now() < until) {
+  while (in.matched() < 64 && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  ASSERT_GE(out.matched(), 1);
+  ASSERT_EQ(in.matched(), 64);
+  EXPECT_FALSE(in.Wait(std::chrono::milliseconds(50)));  // nothing written yet
   for (std::uint32_t id = 1; id <= 64; ++id) {
     msg::AgentState m;
     m.id(id);
     m.step(0);
-    EXPECT_TRUE(out.Write(m)) << "agent " << id;
+    EXPECT_TRUE(out[id - 1]->Write(m)) << "agent " << id;
   }
   std::set<std::uint32_t> seen;
   while (seen.size() < 64 && std::chrono::steady_clock::now() < until) {
@@ -143,6 +150,14 @@ TEST(ResourceLimits, A64AgentSwarmsStatesAllGetThrough) {
     for (const auto& r : in.Take()) seen.insert(r.data.id());
   }
   EXPECT_EQ(seen.size(), 64u);
+}
+
+TEST(StateReaders, NeighbourIdsAreTheBaseGraphsOneBased) {
+  const core::Topology ring(4, {{0, 1}, {1, 2}, {2, 3}, {3, 0}});
+  EXPECT_EQ(NeighbourIds(ring, 1), (std::vector<int>{2, 4}));
+  EXPECT_EQ(NeighbourIds(ring, 3), (std::vector<int>{2, 4}));
+  EXPECT_EQ(AllAgentIds(3), (std::vector<int>{1, 2, 3}));
+  EXPECT_TRUE(AllAgentIds(0).empty());
 }
 
 }  // namespace

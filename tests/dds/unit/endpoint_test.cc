@@ -31,8 +31,8 @@ TEST(EndpointTest, ReaderNamesTheWritersParticipantAndKeepsTheNewestPerKey) {
   const QosTiming timing{0.2, 0.4, false, 4, 12};
   Participant reader_side(s, "skein_ground");
   Participant writer_side(s, AgentParticipantName(7));
-  StateReader in(reader_side, kStateTopic, MakeReaderQos(s, TopicKind::kState, timing));
-  StateWriter out(writer_side, kStateTopic, MakeWriterQos(s, TopicKind::kState, timing));
+  StateReader in(reader_side, StateTopic(1), MakeReaderQos(s, TopicKind::kState, timing));
+  StateWriter out(writer_side, StateTopic(1), MakeWriterQos(s, TopicKind::kState, timing));
   ASSERT_TRUE(WaitUntil([&] { return out.matched() >= 1 && in.matched() >= 1; }));
   for (int step = 0; step < 10; ++step) ASSERT_TRUE(out.Write(State(7, step)));
   ASSERT_TRUE(out.Write(State(2, 0)));  // another key
@@ -55,8 +55,8 @@ TEST(EndpointTest, HistoryDepthBoundsWhatWaitsToBeTaken) {
   const config::DdsSettings s = WithDepth(122, 3);
   const QosTiming timing{0.2, 0.4, false, 4, 12};
   Participant p(s, "skein_endpoint_test");
-  StateReader in(p, kStateTopic, MakeReaderQos(s, TopicKind::kState, timing));
-  StateWriter out(p, kStateTopic, MakeWriterQos(s, TopicKind::kState, timing));
+  StateReader in(p, StateTopic(1), MakeReaderQos(s, TopicKind::kState, timing));
+  StateWriter out(p, StateTopic(1), MakeWriterQos(s, TopicKind::kState, timing));
   ASSERT_TRUE(WaitUntil([&] { return out.matched() >= 1; }));
   for (int step = 0; step < 10; ++step) ASSERT_TRUE(out.Write(State(1, step)));
   ASSERT_TRUE(in.Wait(std::chrono::seconds(5)));
@@ -69,7 +69,7 @@ TEST(EndpointTest, HistoryDepthBoundsWhatWaitsToBeTaken) {
 TEST(EndpointTest, WaitTimesOutWithoutData) {
   const config::DdsSettings s = TestSettings(123);
   Participant p(s, "skein_endpoint_test");
-  StateReader in(p, kStateTopic, MakeReaderQos(s, TopicKind::kState, {}));
+  StateReader in(p, StateTopic(1), MakeReaderQos(s, TopicKind::kState, {}));
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_FALSE(in.Wait(std::chrono::milliseconds(200)));
   const auto waited = std::chrono::steady_clock::now() - t0;
@@ -84,7 +84,7 @@ TEST(EndpointTest, RefusedWritesAreCounted) {
   auto qos = MakeWriterQos(s, TopicKind::kState, {});
   qos.resource_limits().max_instances = 1;  // the 10-instance trap, at 1
   qos.resource_limits().max_samples = qos.resource_limits().max_samples_per_instance;
-  StateWriter out(p, kStateTopic, qos);
+  StateWriter out(p, StateTopic(1), qos);
   EXPECT_TRUE(out.Write(State(1, 0)));
   EXPECT_FALSE(out.Write(State(2, 0)));
   EXPECT_FALSE(out.Write(State(3, 0)));
@@ -94,8 +94,8 @@ TEST(EndpointTest, RefusedWritesAreCounted) {
 TEST(EndpointTest, CallbackErrorsAreRethrownOnTheOwningThread) {
   const config::DdsSettings s = TestSettings(125);
   Participant p(s, "skein_endpoint_test");
-  StateReader in(p, kStateTopic, MakeReaderQos(s, TopicKind::kState, {}));
-  StateWriter out(p, kStateTopic, MakeWriterQos(s, TopicKind::kState, {}));
+  StateReader in(p, StateTopic(1), MakeReaderQos(s, TopicKind::kState, {}));
+  StateWriter out(p, StateTopic(1), MakeWriterQos(s, TopicKind::kState, {}));
   EXPECT_NO_THROW(in.Take());
   std::thread middleware([&] {
     try {

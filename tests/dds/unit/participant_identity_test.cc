@@ -46,8 +46,8 @@ TEST(ParticipantIdentityTest, TheWriterIsNamedByItsPublishersPartitionNotItsPart
   Participant writer_side(s, "a_name_that_proves_nothing");
   EXPECT_EQ(writer_side.identity(), AgentParticipantName(5));
   const QosTiming timing{0.2, 0.4, false, 8, 56};
-  StateReader in(reader_side, kStateTopic, MakeReaderQos(s, TopicKind::kState, timing));
-  StateWriter out(writer_side, kStateTopic, MakeWriterQos(s, TopicKind::kState, timing));
+  StateReader in(reader_side, StateTopic(1), MakeReaderQos(s, TopicKind::kState, timing));
+  StateWriter out(writer_side, StateTopic(1), MakeWriterQos(s, TopicKind::kState, timing));
   ASSERT_TRUE(WaitUntil([&] { return out.matched() >= 1 && in.matched() >= 1; }));
   std::int64_t step = 0;
   EXPECT_EQ(WriterOfNextSample(out, in, &step), AgentParticipantName(5));
@@ -60,8 +60,8 @@ TEST(ParticipantIdentityTest, AWriterThatMovesToAnotherPartitionIsUnknownFromThe
   Participant reader_side(s, "skein_ground");
   Participant writer_side(s, AgentParticipantName(3));
   const QosTiming timing{0.2, 0.4, false, 8, 56};
-  StateReader in(reader_side, kStateTopic, MakeReaderQos(s, TopicKind::kState, timing));
-  StateWriter out(writer_side, kStateTopic, MakeWriterQos(s, TopicKind::kState, timing));
+  StateReader in(reader_side, StateTopic(1), MakeReaderQos(s, TopicKind::kState, timing));
+  StateWriter out(writer_side, StateTopic(1), MakeWriterQos(s, TopicKind::kState, timing));
   ASSERT_TRUE(WaitUntil([&] { return out.matched() >= 1 && in.matched() >= 1; }));
   std::int64_t step = 0;
   ASSERT_EQ(WriterOfNextSample(out, in, &step), AgentParticipantName(3));

@@ -7,7 +7,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -52,6 +54,15 @@ class Writer {
                       "DDS refused a sample on {} ({} refused so far)", topic_, refused_);
     return false;
   }
+  /// Waits until every matched reader has acknowledged every sample written (reliable), or
+  /// `timeout`. A process calls it before it exits: deleting the writer drops what is still on its
+  /// way, and a recorder that lags behind a fast run would lose the last samples.
+  /// @returns true if all were acknowledged.
+  bool WaitForAcknowledgments(std::chrono::nanoseconds timeout) {
+    const double s = std::chrono::duration<double>(timeout).count();
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(s)) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
   /// Readers currently matched.
   int matched() const { return listener_.matched.load(); }
   /// Samples the middleware refused so far.
@@ -92,14 +103,40 @@ struct ContentFilter {
   std::string filter_class;
 };
 
-/// Reads samples of type T, optionally through a ContentFilteredTopic. Not thread-safe: one owning
-/// thread takes and waits.
+/// Wakes the one thread that waits on several readers (StateReaders): each reader's middleware
+/// callback notifies it when data arrives.
+class DataNotifier {
+ public:
+  void Notify() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      pending_ = true;
+    }
+    cv_.notify_one();
+  }
+  /// Waits until data arrived since the last call, or `timeout`. @returns true if it did.
+  bool Wait(std::chrono::nanoseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const bool arrived = cv_.wait_for(lock, timeout, [&] { return pending_; });
+    pending_ = false;
+    return arrived;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool pending_ = false;
+};
+
+/// Reads samples of type T, optionally through a ContentFilteredTopic, and tells `notifier` (if
+/// any) when data arrives. Not thread-safe: one owning thread takes and waits.
 template <class PubSub, class T>
 class Reader {
  public:
   Reader(Participant& p, const std::string& topic, const eprosima::fastdds::dds::DataReaderQos& qos,
-         const ContentFilter& filter = {})
+         const ContentFilter& filter = {}, DataNotifier* notifier = nullptr)
       : participant_(p) {
+    listener_.notifier = notifier;
     namespace fdds = eprosima::fastdds::dds;
     fdds::Topic* t = p.GetTopic(topic, fdds::TypeSupport(new PubSub()));
     fdds::TopicDescription* desc = t;
@@ -118,6 +155,7 @@ class Reader {
     }
     fdds::StatusMask mask = fdds::StatusMask::requested_deadline_missed();
     mask << fdds::StatusMask::subscription_matched();
+    if (notifier != nullptr) mask << fdds::StatusMask::data_available();
     reader_ = p.subscriber()->create_datareader(desc, qos, &listener_, mask);
     if (reader_ == nullptr) throw std::runtime_error("cannot create DDS reader on " + topic);
   }
@@ -166,6 +204,9 @@ class Reader {
 
  private:
   struct Listener : eprosima::fastdds::dds::DataReaderListener {
+    void on_data_available(eprosima::fastdds::dds::DataReader*) override {
+      if (notifier != nullptr) notifier->Notify();
+    }
     void on_requested_deadline_missed(
         eprosima::fastdds::dds::DataReader*,
         const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
@@ -178,6 +219,7 @@ class Reader {
     }
     std::atomic<std::uint64_t> deadline_misses{0};
     std::atomic<int> matched{0};
+    DataNotifier* notifier = nullptr;
   };
 
   Participant& participant_;

@@ -19,8 +19,8 @@ inline constexpr std::uint32_t kStateRunning = 1;   ///< the agent is flying the
 inline constexpr std::uint32_t kStateFinished = 2;  ///< the mission's last step is published
 inline constexpr std::uint32_t kStateInitial = 4;   ///< the step-0 state, before any control step
 
-/// skein/state: agent `agent_id`'s state xi(step), with the input u(step - 1) and the internal
-/// delay tau_ii(step - 1) that produced it (-1 at step 0).
+/// skein/state/<agent_id>: agent `agent_id`'s state xi(step), with the input u(step - 1) and the
+/// internal delay tau_ii(step - 1) that produced it (-1 at step 0).
 struct StateReport {
   int agent_id = 0;
   std::int64_t step = 0;

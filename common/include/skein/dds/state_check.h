@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// The identity and sanity check of an agent state read from skein/state, shared by netem and the
-/// ground station: core::CheckSample, with the writer taken from its participant name (a state is
-/// accepted only from the process of the agent it claims to be).
+/// The identity and sanity check of an agent state read from its topic skein/state/<i>, shared by
+/// netem and the ground station: core::CheckSample, with the writer taken from its participant name
+/// (a state is accepted only from the process of the agent it claims to be).
 
 #include <cstdint>
 #include <string_view>

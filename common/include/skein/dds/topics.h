@@ -3,6 +3,8 @@
 /// Topic names and the QoS of every skein topic, built from DdsSettings and the swarm's sigma and
 /// t_m. The only place QoS values are decided.
 
+#include <string>
+
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
@@ -11,7 +13,12 @@
 
 namespace skein::dds {
 
-constexpr const char* kStateTopic = "skein/state";
+/// Agent i's states are on topic "skein/state/<i>" (StateTopic), one topic per agent, so that
+/// Access-Permissions can grant each topic to that agent's certificate alone: a sample with agent
+/// i's key from any other writer is refused at matching, before it can take a place in a reader's
+/// history (a KEEP_LAST queue per key, which a flood under i's key would otherwise overwrite).
+constexpr const char* kStateTopicPrefix = "skein/state/";
+std::string StateTopic(int agent_id);
 constexpr const char* kLinkSampleTopic = "skein/link_sample";
 constexpr const char* kLinkStatusTopic = "skein/link_status";
 constexpr const char* kMissionTopic = "skein/mission";
@@ -42,9 +49,9 @@ inline constexpr int kNetemControlHistoryDepth = 32;
 /// Timing: DEADLINE = deadline_factor * sigma and LIFESPAN = t_m on the state and link-sample
 /// topics when `timed` (realtime mode). In lockstep the step is logical time, so neither is set (a
 /// slow step must not drop or expire a sample).
-/// Size: the keyed topics' RESOURCE_LIMITS are sized from the number of agents (state, keyed by
-/// id) and of directed channels (link samples, keyed by src and dst); 0 means not known, and then
-/// the instances are unlimited.
+/// Size: the link-sample topic's RESOURCE_LIMITS are sized from the number of directed channels
+/// (keyed by src and dst; 0 means not known, and then the instances are unlimited); each agent's
+/// state topic holds one key. `agents` sizes netem's writer-side filtering.
 struct QosTiming {
   double sigma_s = 0.2;
   double t_m_s = 0.4;
