@@ -366,6 +366,10 @@ def plot(r, work):
     m = r["misses"]
     lpm = m["late_per_minute"]
     ax2.bar(m["bin_start_min"], lpm, width=(m["bin_s"] or 60.0) / 60.0, align="edge", color="tab:red")
+    if not any(lpm):  # zero-height bars draw nothing: say so
+        ax2.set_ylim(0, 1)
+        note = f"no late tick in any of the {len(lpm)} bins of {m['bin_s'] or 60.0:g} s"
+        ax2.text(0.5, 0.5, note, transform=ax2.transAxes, ha="center", va="center", color="tab:red")
     ax2.set_xlabel("time since mission start [min]")
     ax2.set_ylabel("late ticks per minute (all agents)")
     fig.tight_layout()
