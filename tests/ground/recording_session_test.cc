@@ -41,6 +41,30 @@ msg::AgentState State(int id, std::int64_t step, double x, bool last) {
   return sdds::ToMsg(r);
 }
 
+// The one link of TwoAgents() at `step`, as netem reports it.
+msg::LinkStatus OneLink(const core::Topology& topo, int step, bool alive, int delay_12) {
+  core::NetworkRealization r;
+  r.step = step;
+  r.link_alive = {static_cast<std::uint8_t>(alive ? 1 : 0)};
+  r.channel_delay = {delay_12, 0};
+  msg::LinkStatus m;
+  sdds::MakeLinkStatus(topo, r, &m);
+  return m;
+}
+
+// The ground station's participant and its recorder readers of a TwoAgents() run.
+struct GroundSide {
+  GroundSide(const config::DdsSettings& s, const sdds::QosTiming& timing)
+      : participant(s, sdds::kGroundParticipantName),
+        states(participant, sdds::AllAgentIds(2),
+               sdds::MakeRecorderQos(s, sdds::TopicKind::kState, timing)),
+        links(participant, sdds::kLinkStatusTopic,
+              sdds::MakeRecorderQos(s, sdds::TopicKind::kLinkStatus, timing)) {}
+  sdds::Participant participant;
+  StateReader states;
+  LinkReader links;
+};
+
 TEST(RecordingSessionTest, RecordsTheSwarmAndRefusesAForgery) {
   const config::DdsSettings s = sdds::testing::TestSettings(131);
   const core::SwarmSpec spec = TwoAgents();
@@ -48,11 +72,9 @@ TEST(RecordingSessionTest, RecordsTheSwarmAndRefusesAForgery) {
   const std::string db = ::testing::TempDir() + "/recording_session_test.sqlite";
   std::filesystem::remove(db);
 
-  sdds::Participant ground(s, sdds::kGroundParticipantName);
-  StateReader states(ground, sdds::AllAgentIds(2),
-                     sdds::MakeRecorderQos(s, sdds::TopicKind::kState, timing));
-  LinkReader links(ground, sdds::kLinkStatusTopic,
-                   sdds::MakeRecorderQos(s, sdds::TopicKind::kLinkStatus, timing));
+  GroundSide g(s, timing);
+  StateReader& states = g.states;
+  LinkReader& links = g.links;
   sdds::Participant a1(s, sdds::AgentParticipantName(1)), a2(s, sdds::AgentParticipantName(2));
   sdds::Participant netem(s, sdds::kNetemParticipantName), forger(s, "skein_inject");
   const auto state_qos = sdds::MakeWriterQos(s, sdds::TopicKind::kState, timing);
@@ -77,13 +99,7 @@ TEST(RecordingSessionTest, RecordsTheSwarmAndRefusesAForgery) {
     ASSERT_TRUE(out2.Write(State(2, t, 20.0 + t, t == spec.steps)));
     ASSERT_TRUE(forged.Write(State(1, t, 999.0, false)));
     if (t < spec.steps) {
-      core::NetworkRealization r;
-      r.step = t;
-      r.link_alive = {static_cast<std::uint8_t>(t % 2)};
-      r.channel_delay = {1, 0};
-      msg::LinkStatus m;
-      sdds::MakeLinkStatus(topo, r, &m);
-      ASSERT_TRUE(link_out.Write(m));
+      ASSERT_TRUE(link_out.Write(OneLink(topo, t, t % 2 == 1, 1)));
     }
   }
   EXPECT_EQ(Receive(20.0, &session, &live, &rec, &states, &links), End::kFinished);
@@ -124,12 +140,10 @@ TEST(RecordingSessionTest, NetemsFinishedTickDoesNotCutOffAFinalStateStillOnItsW
   const std::string db = ::testing::TempDir() + "/recording_session_finish_test.sqlite";
   std::filesystem::remove(db);
 
-  sdds::Participant ground(s, sdds::kGroundParticipantName);
-  StateReader states(ground, sdds::AllAgentIds(2),
-                     sdds::MakeRecorderQos(s, sdds::TopicKind::kState, timing));
-  LinkReader links(ground, sdds::kLinkStatusTopic,
-                   sdds::MakeRecorderQos(s, sdds::TopicKind::kLinkStatus, timing));
-  ClockReader clock(ground, sdds::kClockTopic,
+  GroundSide g(s, timing);
+  StateReader& states = g.states;
+  LinkReader& links = g.links;
+  ClockReader clock(g.participant, sdds::kClockTopic,
                     sdds::MakeReaderQos(s, sdds::TopicKind::kClock, timing));
   sdds::Participant a1(s, sdds::AgentParticipantName(1)), a2(s, sdds::AgentParticipantName(2));
   sdds::Participant netem(s, sdds::kNetemParticipantName);
@@ -153,13 +167,7 @@ TEST(RecordingSessionTest, NetemsFinishedTickDoesNotCutOffAFinalStateStillOnItsW
     ASSERT_TRUE(out1.Write(State(1, t, 10.0 + t, t == spec.steps)));
     if (t < spec.steps) {
       ASSERT_TRUE(out2.Write(State(2, t, 20.0 + t, false)));
-      core::NetworkRealization r;
-      r.step = t;
-      r.link_alive = {1};
-      r.channel_delay = {0, 0};
-      msg::LinkStatus m;
-      sdds::MakeLinkStatus(topo, r, &m);
-      ASSERT_TRUE(link_out.Write(m));
+      ASSERT_TRUE(link_out.Write(OneLink(topo, t, true, 0)));
     }
   }
   sdds::ClockTickReport finished;
