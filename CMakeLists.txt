@@ -111,7 +111,7 @@ set_target_properties(skein_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # --- DDS wiring shared by agent, netem and ground station (the only Fast DDS includes) ---------
 add_library(skein_dds common/src/dds/participant.cc common/src/dds/topics.cc common/src/dds/convert.cc
   common/src/dds/link_dst_filter.cc common/src/dds/mission_wait.cc common/src/dds/state_check.cc
-  common/src/dds/state_readers.cc)
+  common/src/dds/state_readers.cc common/src/dds/discovery_stall.cc)
 target_link_libraries(skein_dds PUBLIC skein_core skein_config skein_cli skein_msgs
   PRIVATE skein_warnings)
 add_library(skein::dds ALIAS skein_dds)
@@ -192,7 +192,8 @@ skein_gtest(skein_cli_tests LIBS skein_cli SOURCES tests/cli/app_test.cc
   tests/cli/log_throttle_test.cc tests/cli/latency_histogram_test.cc)
 # The DDS wiring inside one process (real participants, filters, limits, endpoints, mission).
 skein_gtest(skein_dds_tests LIBS skein_dds SOURCES tests/dds/unit/dds_wiring_test.cc
-  tests/dds/unit/convert_test.cc tests/dds/unit/endpoint_test.cc tests/dds/unit/mission_wait_test.cc)
+  tests/dds/unit/convert_test.cc tests/dds/unit/endpoint_test.cc tests/dds/unit/mission_wait_test.cc
+  tests/dds/unit/discovery_stall_test.cc)
 skein_gtest(skein_agent_tests LIBS skein_agent_lib SOURCES tests/agent/sample_acceptance_test.cc
   tests/agent/neighbour_table_test.cc tests/agent/agent_core_test.cc
   tests/agent/agent_options_test.cc)

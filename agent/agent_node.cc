@@ -14,6 +14,7 @@
 #include "skein/config/load.h"
 #include "skein/core/gain_gate.h"
 #include "skein/dds/convert.h"
+#include "skein/dds/discovery_stall.h"
 #include "skein/dds/endpoint.h"
 #include "skein/dds/link_dst_filter.h"
 #include "skein/dds/lockstep_watch.h"
@@ -67,12 +68,14 @@ class AgentNode::Impl {
     }
   }
 
-  int Run() {
+  int Run(bool recover_stalls) {
+    recover_stalls_ = recover_stalls;
     spdlog::info("starting: N = {}, sigma = {} s, tau_m = {}, mode {}, {}", spec_.num_agents,
                  spec_.sigma_s, spec_.tau_m(), cli::ModeName(opt_.mode),
                  opt_.no_netem ? "direct (no netem)" : "via netem");
     const std::optional<dds::MissionInfo> mission =
-        dds::WaitForMission(mission_in_, &spec_, opt_.mission_timeout_s);
+        dds::WaitForMission(mission_in_, &spec_, opt_.mission_timeout_s,
+                            recover_stalls_ ? &participant_ : nullptr);
     if (!mission) return cli::StopRequested() ? cli::kExitOk : cli::kExitFailure;
     mission_ = *mission;
     core_.emplace(spec_, opt_.id);
@@ -105,6 +108,7 @@ class AgentNode::Impl {
     }
     const auto ready = [&] {
       const int inputs = samples_in_ ? samples_in_->matched() : states_in_->matched();
+      if (recover_stalls_) dds::ThrowIfDiscoveryStalled(participant_);
       return state_out_.matched() >= want && (!late || inputs >= 1);
     };
     if (!cli::PollUntil(ready, deadline)) {
@@ -359,6 +363,7 @@ class AgentNode::Impl {
   core::SwarmSpec spec_;
   AgentOptions opt_;
   bool realtime_;
+  bool recover_stalls_ = false;  // this Run: throw dds::DiscoveryStalled from start-up waits
   dds::QosTiming timing_;
   dds::Participant participant_;
   StateWriter state_out_;
@@ -380,7 +385,7 @@ AgentNode::AgentNode(const core::SwarmSpec& spec, const config::DdsSettings& dds
                      const AgentOptions& options)
     : impl_(std::make_unique<Impl>(spec, dds, options)) {}
 AgentNode::~AgentNode() = default;
-int AgentNode::Run() { return impl_->Run(); }
+int AgentNode::Run(bool recover_stalls) { return impl_->Run(recover_stalls); }
 
 int RunAgent(const AgentOptions& options) {
   cli::SetLogName("agent " + std::to_string(options.id));
@@ -393,8 +398,10 @@ int RunAgent(const AgentOptions& options) {
     if (!options.force) return cli::kExitUnstable;
   }
   cli::InstallStopHandlers();
-  AgentNode node(spec, dds.settings, options);
-  return node.Run();
+  return dds::RunRecreatingOnStall([&](bool recover) {
+    AgentNode node(spec, dds.settings, options);
+    return node.Run(recover);
+  });
 }
 
 int AgentMain(int argc, const char* const* argv) noexcept {

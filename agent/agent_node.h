@@ -21,8 +21,9 @@ class AgentNode {
   AgentNode& operator=(const AgentNode&) = delete;
 
   /// Waits for the mission and flies it, until it ends or a stop is requested; writes the stats
-  /// file. @returns the exit code.
-  int Run();
+  /// file. With `recover_stalls`, throws dds::DiscoveryStalled if discovery stalls while it waits
+  /// for the mission or its state readers. @returns the exit code.
+  int Run(bool recover_stalls = false);
 
  private:
   class Impl;

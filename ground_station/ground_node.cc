@@ -22,6 +22,7 @@
 #include "skein/config/load.h"
 #include "skein/core/deployment_plan.h"
 #include "skein/dds/convert.h"
+#include "skein/dds/discovery_stall.h"
 #include "skein/dds/participant.h"
 #include "skein/dds/topics.h"
 
@@ -109,6 +110,30 @@ const char* EndName(End end) {
   return "?";
 }
 
+// The ground station's participant and endpoints: the mission out; states, link statuses and, in
+// lockstep, netem's clock in.
+struct GroundEndpoints {
+  GroundEndpoints(const config::DdsSettings& settings, const core::SwarmSpec& spec,
+                  const dds::QosTiming& timing, bool realtime)
+      : participant(settings, dds::kGroundParticipantName),
+        mission_out(participant, dds::kMissionTopic,
+                    dds::MakeWriterQos(settings, dds::TopicKind::kMission, timing)),
+        states_in(participant, dds::AllAgentIds(spec.num_agents),
+                  dds::MakeRecorderQos(settings, dds::TopicKind::kState, timing)),
+        links_in(participant, dds::kLinkStatusTopic,
+                 dds::MakeRecorderQos(settings, dds::TopicKind::kLinkStatus, timing)) {
+    if (!realtime) {
+      clock_in.emplace(participant, dds::kClockTopic,
+                       dds::MakeReaderQos(settings, dds::TopicKind::kClock, timing));
+    }
+  }
+  dds::Participant participant;
+  MissionWriter mission_out;
+  StateReader states_in;
+  LinkReader links_in;
+  std::optional<ClockReader> clock_in;
+};
+
 }  // namespace
 
 std::string DefaultDbPath(const std::string& scenario, std::time_t now) {
@@ -194,27 +219,25 @@ int RunGround(const GroundOptions& o) {
   rec.Commit();
 
   cli::InstallStopHandlers();
-  dds::Participant participant(qos.settings, dds::kGroundParticipantName);
+  // The DDS side, built again (a new participant) if discovery stalls before the mission is out.
   const dds::QosTiming timing = dds::MakeQosTiming(spec, run.realtime);
-  MissionWriter mission_out(participant, dds::kMissionTopic,
-                            dds::MakeWriterQos(qos.settings, dds::TopicKind::kMission, timing));
-  StateReader states_in(participant, dds::AllAgentIds(spec.num_agents),
-                        dds::MakeRecorderQos(qos.settings, dds::TopicKind::kState, timing));
-  LinkReader links_in(participant, dds::kLinkStatusTopic,
-                      dds::MakeRecorderQos(qos.settings, dds::TopicKind::kLinkStatus, timing));
-  // Lockstep: follow netem's clock, to stop (keeping the recording) when netem is gone or aborts.
-  std::optional<ClockReader> clock_in;
-  if (!run.realtime) {
-    clock_in.emplace(participant, dds::kClockTopic,
-                     dds::MakeReaderQos(qos.settings, dds::TopicKind::kClock, timing));
-  }
-
-  WaitForSwarm(
-      ExpectedMatches(run.expect_readers, spec.num_agents),
-      [&] {
-        return MatchCounts{mission_out.matched(), states_in.matched(), links_in.matched()};
-      },
-      run.match_timeout_s);
+  std::unique_ptr<GroundEndpoints> io;
+  dds::RunRecreatingOnStall([&](bool recover) {
+    io.reset();
+    io = std::make_unique<GroundEndpoints>(qos.settings, spec, timing, run.realtime);
+    WaitForSwarm(ExpectedMatches(run.expect_readers, spec.num_agents),
+                 [&] {
+                   if (recover) dds::ThrowIfDiscoveryStalled(io->participant);
+                   return MatchCounts{io->mission_out.matched(), io->states_in.matched(),
+                                      io->links_in.matched()};
+                 },
+                 run.match_timeout_s);
+    return 0;
+  });
+  MissionWriter& mission_out = io->mission_out;
+  StateReader& states_in = io->states_in;
+  LinkReader& links_in = io->links_in;
+  std::optional<ClockReader>& clock_in = io->clock_in;
 
   if (uplink && !resuming) {
     rec.RecordEvent(cli::NowRealtimeNs(), "uplink", "take-off (" + o.uplink + ")");

@@ -25,6 +25,7 @@
 #include "skein/config/load.h"
 #include "skein/core/link_relay.h"
 #include "skein/dds/convert.h"
+#include "skein/dds/discovery_stall.h"
 #include "skein/dds/endpoint.h"
 #include "skein/dds/mission_wait.h"
 #include "skein/dds/state_check.h"
@@ -101,7 +102,7 @@ class NetemNode::Impl {
     fresh_.reserve(static_cast<std::size_t>(spec.num_agents) * 4);
   }
 
-  int Run() {
+  int Run(bool recover_stalls) {
     const core::SwarmSpec& spec = network_.spec;
     spdlog::info("starting: N = {}, {} links, {}, tau_m = {}, seed {}, mode {}", spec.num_agents,
                  spec.edges.size(),
@@ -117,7 +118,8 @@ class NetemNode::Impl {
     startup.reason = "start-up configuration of " + opt_.config_path;
     PublishConfig(std::move(startup));
     const std::optional<dds::MissionInfo> mission =
-        dds::WaitForMission(mission_in_, &network_.spec, opt_.startup_timeout_s);
+        dds::WaitForMission(mission_in_, &network_.spec, opt_.startup_timeout_s,
+                            recover_stalls ? &participant_ : nullptr);
     if (!mission) return cli::StopRequested() ? cli::kExitOk : cli::kExitFailure;
     mission_ = *mission;
     const int code = realtime_ ? RunRealtime() : RunLockstep();
@@ -554,7 +556,7 @@ NetemNode::NetemNode(const core::SwarmSpec& spec, const config::DdsSettings& dds
                      const NetemOptions& options)
     : impl_(std::make_unique<Impl>(spec, dds, options)) {}
 NetemNode::~NetemNode() = default;
-int NetemNode::Run() { return impl_->Run(); }
+int NetemNode::Run(bool recover_stalls) { return impl_->Run(recover_stalls); }
 
 int RunNetem(const NetemOptions& options) {
   cli::SetLogName("netem");
@@ -562,8 +564,10 @@ int RunNetem(const NetemOptions& options) {
   const core::SwarmSpec spec = config::LoadSwarmSpec(options.config_path);
   const cli::LoadedDds dds = cli::LoadDds(options.dds);
   cli::InstallStopHandlers();
-  NetemNode node(spec, dds.settings, options);
-  return node.Run();
+  return dds::RunRecreatingOnStall([&](bool recover) {
+    NetemNode node(spec, dds.settings, options);
+    return node.Run(recover);
+  });
 }
 
 std::uint32_t NewRevision() {

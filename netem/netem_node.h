@@ -30,8 +30,9 @@ class NetemNode {
   NetemNode& operator=(const NetemNode&) = delete;
 
   /// Waits for the mission and relays until it ends or a stop is requested; writes the stats
-  /// file. @returns the exit code.
-  int Run();
+  /// file. With `recover_stalls`, throws dds::DiscoveryStalled if discovery stalls while it waits
+  /// for the mission. @returns the exit code.
+  int Run(bool recover_stalls = false);
 
  private:
   class Impl;

@@ -7,6 +7,7 @@
 #include "skein/cli/log.h"
 #include "skein/cli/stop.h"
 #include "skein/dds/convert.h"
+#include "skein/dds/discovery_stall.h"
 #include "skein/dds/participant.h"
 
 namespace skein::dds {
@@ -27,13 +28,14 @@ MissionVerdict AcceptMission(std::string_view writer, const msg::Mission& missio
 }
 
 std::optional<MissionInfo> WaitForMission(MissionReader& reader, core::SwarmSpec* spec,
-                                          double timeout_s) {
+                                          double timeout_s, const Participant* stall_check) {
   const std::int64_t deadline = cli::NowMonotonicNs() + cli::SecondsToNs(timeout_s);
   cli::LogThrottle refusals;
   spdlog::info("waiting for the mission");
   std::optional<MissionInfo> accepted;
   while (!accepted && !cli::StopRequested() && cli::NowMonotonicNs() < deadline) {
     reader.Wait(std::chrono::milliseconds(100));
+    if (stall_check != nullptr) ThrowIfDiscoveryStalled(*stall_check);
     reader.TakeEach([&](const Received<msg::Mission>& m) {
       if (accepted) return;
       MissionVerdict v = AcceptMission(m.writer, m.data, spec);

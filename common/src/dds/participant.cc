@@ -5,6 +5,7 @@
 #include <deque>
 #include <filesystem>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
@@ -46,15 +47,44 @@ std::optional<int> ParseAgentParticipantName(std::string_view name) {
 // unknown for good: Access-Permissions checks a changed partition but does not unmatch a writer it
 // already accepted, so the first, checked partition is the only one trusted. Identities are
 // interned in a deque that never shrinks, so a reader can hand out views without copying.
+// It also notes when each remote participant was discovered and whether any of its endpoints
+// followed, for StalledPeers.
 class Participant::Listener : public fdds::DomainParticipantListener {
  public:
   explicit Listener(CallbackError* error) : error_(error) {}
+
+  void on_participant_discovery(fdds::DomainParticipant*,
+                                rtps::ParticipantDiscoveryInfo&& info) override {
+    try {
+      using S = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+      std::lock_guard<std::mutex> lock(mutex_);
+      const rtps::GuidPrefix_t& prefix = info.info.m_guid.guidPrefix;
+      if (info.status == S::DISCOVERED_PARTICIPANT) {
+        peers_.try_emplace(prefix, Peer{info.info.m_participantName.to_string(),
+                                        std::chrono::steady_clock::now(), false});
+      } else if (info.status != S::CHANGED_QOS_PARTICIPANT) {
+        peers_.erase(prefix);  // removed, dropped or ignored
+      }
+    } catch (...) {
+      error_->Capture();
+    }
+  }
+
+  void on_subscriber_discovery(fdds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
+    try {
+      std::lock_guard<std::mutex> lock(mutex_);
+      SawEndpointOf(info.info.guid().guidPrefix);
+    } catch (...) {
+      error_->Capture();
+    }
+  }
 
   void on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
     try {
       using S = rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
       const rtps::GUID_t guid = info.info.guid();
       std::lock_guard<std::mutex> lock(mutex_);
+      SawEndpointOf(guid.guidPrefix);
       switch (info.status) {
         case S::DISCOVERED_WRITER:
           identities_[guid] = Intern(IdentityOf(info.info.m_qos.m_partition.getNames()));
@@ -79,6 +109,32 @@ class Participant::Listener : public fdds::DomainParticipantListener {
     }
   }
 
+  // Fast DDS 2.9 gives up on a peer after five unanswered handshake requests (about 4 s) and
+  // never retries while both live: said once per peer, or the swarm waits with no reason given.
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                     rtps::ParticipantAuthenticationInfo&& info) override {
+    if (info.status != rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+    try {
+      std::ostringstream guid;
+      guid << info.guid.guidPrefix;
+      spdlog::warn("DDS Security: authentication of participant {} failed (no valid "
+                   "certificate from this swarm's CA, or its handshake went unanswered)",
+                   guid.str());
+    } catch (...) {
+      error_->Capture();
+    }
+  }
+
+  std::vector<std::string> StalledPeers(std::chrono::steady_clock::duration min_age) const {
+    const auto now = std::chrono::steady_clock::now();
+    std::vector<std::string> names;
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [prefix, peer] : peers_) {
+      if (!peer.endpoint_seen && now - peer.discovered >= min_age) names.push_back(peer.name);
+    }
+    return names;
+  }
+
   std::string_view Find(const rtps::GUID_t& guid) const {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto it = identities_.find(guid);
@@ -94,6 +150,16 @@ class Participant::Listener : public fdds::DomainParticipantListener {
     const std::string& p = partitions.front();
     return p.find_first_of("*?[]\\") == std::string::npos ? p : std::string();
   }
+  // A discovered remote participant (mutex_ held).
+  struct Peer {
+    std::string name;
+    std::chrono::steady_clock::time_point discovered;
+    bool endpoint_seen;
+  };
+  void SawEndpointOf(const rtps::GuidPrefix_t& prefix) {
+    if (const auto it = peers_.find(prefix); it != peers_.end()) it->second.endpoint_seen = true;
+  }
+
   // nullptr for "", else the interned copy (mutex_ held).
   const std::string* Intern(const std::string& identity) {
     if (identity.empty()) return nullptr;
@@ -108,6 +174,7 @@ class Participant::Listener : public fdds::DomainParticipantListener {
   mutable std::mutex mutex_;
   std::deque<std::string> interned_;
   std::map<rtps::GUID_t, const std::string*> identities_;
+  std::map<rtps::GuidPrefix_t, Peer> peers_;
 };
 
 namespace {
@@ -142,6 +209,18 @@ void RegisterTypesOnce() {
     auto consumer = std::make_unique<eprosima::fastdds::dds::StdoutErrConsumer>();
     consumer->stderr_threshold(eprosima::fastdds::dds::Log::Kind::Info);
     eprosima::fastdds::dds::Log::RegisterConsumer(std::move(consumer));
+    // Fast DDS logs only its errors by default; SKEIN_FASTDDS_LOG=warning shows why a transport
+    // or discovery misbehaves (its info level is compiled out of Debian's build).
+    if (const char* level = std::getenv("SKEIN_FASTDDS_LOG")) {
+      const std::string_view v(level);
+      if (v == "warning") {
+        eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Kind::Warning);
+      } else if (v == "info") {
+        eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Kind::Info);
+      } else if (v != "error") {
+        spdlog::warn("SKEIN_FASTDDS_LOG={} ignored: use error, warning or info", v);
+      }
+    }
   });
 }
 
@@ -302,6 +381,11 @@ fdds::Topic* Participant::GetTopic(const std::string& topic_name, const fdds::Ty
   if (topic == nullptr) throw std::runtime_error("cannot create DDS topic " + topic_name);
   topics_[topic_name] = topic;
   return topic;
+}
+
+std::vector<std::string> Participant::StalledPeers(
+    std::chrono::steady_clock::duration min_age) const {
+  return listener_->StalledPeers(min_age);
 }
 
 std::string_view Participant::WriterName(const fdds::SampleInfo& info) const {

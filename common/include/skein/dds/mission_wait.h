@@ -14,6 +14,8 @@
 
 namespace skein::dds {
 
+class Participant;
+
 using MissionReader = Reader<msg::MissionPubSubType, msg::Mission>;
 
 /// The verdict on one mission sample: accepted (info set, `spec` updated) or why not.
@@ -27,8 +29,11 @@ MissionVerdict AcceptMission(std::string_view writer, const msg::Mission& missio
                              core::SwarmSpec* spec);
 
 /// Takes missions from `reader` until one is accepted (returned, `*spec` updated), `timeout_s`
-/// passes or a stop is requested (nullopt). Every refusal is logged (throttled).
+/// passes or a stop is requested (nullopt). Every refusal is logged (throttled). With
+/// `stall_check`, throws DiscoveryStalled if that participant's discovery stalls meanwhile
+/// (discovery_stall.h).
 std::optional<MissionInfo> WaitForMission(MissionReader& reader, core::SwarmSpec* spec,
-                                          double timeout_s);
+                                          double timeout_s,
+                                          const Participant* stall_check = nullptr);
 
 }  // namespace skein::dds

@@ -3,11 +3,13 @@
 /// A Fast DDS participant built from DdsSettings (transports, discovery, lease, DDS Security),
 /// owning its publisher, subscriber and topics, and knowing which process wrote each sample.
 
+#include <chrono>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -65,6 +67,13 @@ class Participant {
   /// partition after discovery (a reader treats all these as an unknown writer). The view stays
   /// valid while this participant lives (identities are interned, never freed).
   std::string_view WriterName(const eprosima::fastdds::dds::SampleInfo& info) const;
+
+  /// Names of the remote participants that discovery and authentication have reported for at
+  /// least `min_age` but none of whose readers or writers has been discovered. Fast DDS 2.9 with
+  /// DDS Security sometimes never completes endpoint discovery with one peer after the handshake
+  /// (about 1 start-up in 15 on a loaded 2-core host); a healthy peer's endpoints follow within
+  /// a second or two. See discovery_stall.h.
+  std::vector<std::string> StalledPeers(std::chrono::steady_clock::duration min_age) const;
 
   /// Rethrows, on the calling thread, an exception that a middleware callback of this participant
   /// or of one of its endpoints captured.
