@@ -73,9 +73,8 @@ class AgentNode::Impl {
     spdlog::info("starting: N = {}, sigma = {} s, tau_m = {}, mode {}, {}", spec_.num_agents,
                  spec_.sigma_s, spec_.tau_m(), cli::ModeName(opt_.mode),
                  opt_.no_netem ? "direct (no netem)" : "via netem");
-    const std::optional<dds::MissionInfo> mission =
-        dds::WaitForMission(mission_in_, &spec_, opt_.mission_timeout_s,
-                            recover_stalls_ ? &participant_ : nullptr);
+    const std::optional<dds::MissionInfo> mission = dds::WaitForMission(
+        mission_in_, &spec_, opt_.mission_timeout_s, recover_stalls_ ? &participant_ : nullptr);
     if (!mission) return cli::StopRequested() ? cli::kExitOk : cli::kExitFailure;
     mission_ = *mission;
     core_.emplace(spec_, opt_.id);

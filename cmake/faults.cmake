@@ -24,10 +24,7 @@ target_link_libraries(skein-fault-clock PRIVATE skein_dds skein_warnings)
 # already logged): the asan preset leaves label nosan out; LockstepWatch's logic is unit-tested there.
 skein_dds_test(lockstep_abort TIMEOUT 900 LABELS nosan)
 # Label long: minutes of flight each; the asan preset leaves them out (ctest --test-dir build-asan
-# -L long runs them there). Label flaky: the ground-station restart sometimes loses one agent (a
-# Fast DDS 2.9 shared-memory port that a sender keeps writing into after the dead ground station
-# was replaced): the presets leave it out until that is worked around (README,
-# "Not done yet"); ctest --test-dir build -L flaky runs it.
-skein_dds_test(restart TIMEOUT 900 LABELS long flaky)
+# -L long runs them there).
+skein_dds_test(restart TIMEOUT 900 LABELS long)
 # A flood of bad samples: counted, logged at a limited rate, and no real state lost.
 skein_dds_test(flood LABELS stress)

@@ -225,13 +225,14 @@ int RunGround(const GroundOptions& o) {
   dds::RunRecreatingOnStall([&](bool recover) {
     io.reset();
     io = std::make_unique<GroundEndpoints>(qos.settings, spec, timing, run.realtime);
-    WaitForSwarm(ExpectedMatches(run.expect_readers, spec.num_agents),
-                 [&] {
-                   if (recover) dds::ThrowIfDiscoveryStalled(io->participant);
-                   return MatchCounts{io->mission_out.matched(), io->states_in.matched(),
-                                      io->links_in.matched()};
-                 },
-                 run.match_timeout_s);
+    WaitForSwarm(
+        ExpectedMatches(run.expect_readers, spec.num_agents),
+        [&] {
+          if (recover) dds::ThrowIfDiscoveryStalled(io->participant);
+          return MatchCounts{io->mission_out.matched(), io->states_in.matched(),
+                             io->links_in.matched()};
+        },
+        run.match_timeout_s);
     return 0;
   });
   MissionWriter& mission_out = io->mission_out;

@@ -55,9 +55,12 @@ def test_a_killed_netem_stops_the_lockstep_swarm_and_keeps_the_recording(build_d
     assert len(aborted) == 1 and "netem" in aborted[0][2], events(db)
     assert result.ground_stats["end"] == "aborted", result.ground_stats
     rows = recorded_states(build_dir, result)
+    # kill.when["step"] is the highest step recorded for any agent at the kill; netem released that
+    # step only once every agent had published the one before, but an agent whose tick was still on
+    # its way when netem died never computes it (seen: agent 1 at 323, the kill at 324).
     for i in AGENTS:
         last = max(int(r["step"]) for r in rows if r["agent"] == str(i))
-        assert last >= kill.when["step"], f"agent {i}'s states up to the kill are kept (last {last})"
+        assert last >= kill.when["step"] - 1, f"agent {i}'s states up to the kill are kept (last {last})"
 
 
 def test_an_abort_tick_stops_the_lockstep_swarm_at_once(build_dir, domain, tmp_path):

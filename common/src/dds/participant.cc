@@ -70,7 +70,8 @@ class Participant::Listener : public fdds::DomainParticipantListener {
     }
   }
 
-  void on_subscriber_discovery(fdds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
+  void on_subscriber_discovery(fdds::DomainParticipant*,
+                               rtps::ReaderDiscoveryInfo&& info) override {
     try {
       std::lock_guard<std::mutex> lock(mutex_);
       SawEndpointOf(info.info.guid().guidPrefix);
@@ -112,14 +113,15 @@ class Participant::Listener : public fdds::DomainParticipantListener {
   // Fast DDS 2.9 gives up on a peer after five unanswered handshake requests (about 4 s) and
   // never retries while both live: said once per peer, or the swarm waits with no reason given.
   void onParticipantAuthentication(fdds::DomainParticipant*,
-                                     rtps::ParticipantAuthenticationInfo&& info) override {
+                                   rtps::ParticipantAuthenticationInfo&& info) override {
     if (info.status != rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
     try {
       std::ostringstream guid;
       guid << info.guid.guidPrefix;
-      spdlog::warn("DDS Security: authentication of participant {} failed (no valid "
-                   "certificate from this swarm's CA, or its handshake went unanswered)",
-                   guid.str());
+      spdlog::warn(
+          "DDS Security: authentication of participant {} failed (no valid "
+          "certificate from this swarm's CA, or its handshake went unanswered)",
+          guid.str());
     } catch (...) {
       error_->Capture();
     }
@@ -298,6 +300,16 @@ fdds::DomainParticipantQos MakeQos(const config::DdsSettings& s, const std::stri
       qos.transport().user_transports.push_back(
           std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
     }
+  }
+  if ((s.transport == config::DdsSettings::Transport::kShm ||
+       s.transport == config::DdsSettings::Transport::kBoth) &&
+      qos.wire_protocol().participant_id < 0) {
+    // Not a dead listener's port id, which Fast DDS would pick (shm_cleanup.h).
+    const auto& port = qos.wire_protocol().port;
+    const int id = FirstShmParticipantIdFree(
+        kDefaultShmDir, s.domain_id,
+        {port.portBase, port.domainIDGain, port.participantIDGain, port.offsetd1, port.offsetd3});
+    if (id >= 0) qos.wire_protocol().participant_id = id;
   }
   if (s.discovery == config::DdsSettings::Discovery::kServer) {
     builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;

@@ -5,7 +5,10 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <fstream>
 #include <map>
+#include <optional>
+#include <set>
 #include <string_view>
 #include <system_error>
 
@@ -66,11 +69,35 @@ LockState TryLock(const std::filesystem::path& path, HeldLock* out) {
   return LockState::kFree;
 }
 
+// Names of the files in `dir` that a live process maps, from every readable /proc/<pid>/maps
+// (another user's are not readable, and that user's files are not ours to delete anyway).
+std::set<std::string> MappedNames(const std::filesystem::path& dir) {
+  std::set<std::string> names;
+  const std::string prefix = dir.string() + "/";
+  constexpr std::string_view kDeleted = " (deleted)";
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it("/proc", ec), end; !ec && it != end;
+       it.increment(ec)) {
+    if (!IsDigits(it->path().filename().string())) continue;
+    std::ifstream maps(it->path() / "maps");
+    for (std::string line; std::getline(maps, line);) {
+      const std::size_t at = line.find(prefix);
+      if (at == std::string::npos) continue;
+      std::string_view path(line);
+      path.remove_prefix(at + prefix.size());
+      if (path.ends_with(kDeleted)) continue;  // unlinked: not the file that is there now
+      names.emplace(path);
+    }
+  }
+  return names;
+}
+
 }  // namespace
 
 ShmCleanupReport RemoveStaleShmFiles(const std::filesystem::path& dir,
                                      std::chrono::milliseconds min_age) {
   ShmCleanupReport report;
+  std::optional<std::set<std::string>> mapped;  // read once, when a stale group is first found
   std::error_code ec;
   // base -> its lock file names present in the directory.
   std::map<std::string, std::vector<std::string>> groups;
@@ -108,6 +135,14 @@ ShmCleanupReport RemoveStaleShmFiles(const std::filesystem::path& dir,
     }
     if (alive || held.empty()) continue;  // a live owner, or the files went away meanwhile
     const std::string segment = std::string(kPrefix) + base;
+    if (!mapped) mapped = MappedNames(dir);
+    if (mapped->count(segment) != 0) {
+      // A dead listener's port that a live sender still writes into: replacing it would leave
+      // that sender writing into the unlinked old one (Fast DDS caches opened ports), and its
+      // id, whose lock file stays, is not given to a new participant (FirstShmParticipantIdFree).
+      report.mapped.push_back(segment);
+      continue;
+    }
     std::vector<std::string> files = {segment, "sem." + segment + "_mutex"};
     files.insert(files.end(), locks.begin(), locks.end());  // lock files last
     for (const std::string& f : files) {
@@ -120,6 +155,28 @@ ShmCleanupReport RemoveStaleShmFiles(const std::filesystem::path& dir,
     }
   }
   return report;
+}
+
+int FirstShmParticipantIdFree(const std::filesystem::path& dir, int domain_id,
+                              const ShmPortNumbers& ports, int max_id) {
+  std::error_code ec;
+  const auto has_lock = [&](long port) {
+    const std::string base = std::string(kPrefix) + "port" + std::to_string(port);
+    for (std::string_view suffix : kLockSuffixes) {
+      if (std::filesystem::exists(dir / (base + std::string(suffix)), ec)) return true;
+    }
+    return false;
+  };
+  for (int id = 0; id <= max_id; ++id) {
+    const long first = static_cast<long>(ports.base) +
+                       static_cast<long>(ports.domain_gain) * domain_id +
+                       static_cast<long>(ports.participant_gain) * id;
+    if (!has_lock(first + ports.offset_metatraffic_unicast) &&
+        !has_lock(first + ports.offset_user_unicast)) {
+      return id;
+    }
+  }
+  return -1;
 }
 
 }  // namespace skein::dds

@@ -9,6 +9,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/file.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -166,6 +167,39 @@ TEST_F(ShmCleanupTest, KeepsAFreshUnlockedGroupUntilItIsOldEnough) {
                       fs::file_time_type::clock::now() - std::chrono::seconds(10));
   EXPECT_EQ(RemoveStaleShmFiles(dir_).removed.size(), 2u);
   EXPECT_FALSE(fs::exists(dir_ / "fastrtps_port7420"));
+}
+
+TEST_F(ShmCleanupTest, KeepsAStaleGroupThatALiveProcessStillMaps) {
+  // A dead listener's port (its lock free) that this process, like a live sender, still maps.
+  Touch(dir_ / "fastrtps_port7421");
+  Touch(dir_ / "fastrtps_port7421_el");
+  const int fd = ::open((dir_ / "fastrtps_port7421").c_str(), O_RDONLY);
+  ASSERT_GE(fd, 0);
+  void* map = ::mmap(nullptr, 1, PROT_READ, MAP_SHARED, fd, 0);
+  ::close(fd);
+  ASSERT_NE(map, MAP_FAILED);
+  ShmCleanupReport r = RemoveStaleShmFiles(dir_, kNoMinAge);
+  EXPECT_TRUE(r.removed.empty());
+  EXPECT_EQ(r.mapped, std::vector<std::string>{"fastrtps_port7421"});
+  EXPECT_TRUE(fs::exists(dir_ / "fastrtps_port7421_el"));
+  ::munmap(map, 1);
+  r = RemoveStaleShmFiles(dir_, kNoMinAge);
+  EXPECT_EQ(r.removed.size(), 2u) << "no longer mapped: stale";
+  EXPECT_FALSE(fs::exists(dir_ / "fastrtps_port7421"));
+}
+
+TEST_F(ShmCleanupTest, TheFirstFreeParticipantIdSkipsPortsWithALockFile) {
+  // Domain 5: participant k listens on 8660 + 2k (metatraffic) and 8661 + 2k (user).
+  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), 0);
+  Touch(dir_ / "fastrtps_port8660_el");  // k = 0: a listener's (live or dead) metatraffic port
+  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), 1);
+  Touch(dir_ / "fastrtps_port8663_sl");  // k = 1: its user port
+  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), 2);
+  Touch(dir_ / "fastrtps_port8664");  // k = 2: a port closed cleanly, no lock: reusable
+  Touch(dir_ / "fastrtps_port8665");
+  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), 2);
+  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 6), 0) << "another domain's ports";
+  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5, {}, 1), -1) << "none free up to max_id";
 }
 
 TEST_F(ShmCleanupTest, AMissingDirectoryGivesAnEmptyReport) {

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Removal of the Fast DDS shared-memory files that a killed process (kill -9) left in /dev/shm,
-/// keeping every file whose owner is still alive. No Fast DDS includes: it works on the names.
+/// keeping every file whose owner is still alive, and the choice of a participant id whose ports
+/// no dead listener left behind. No Fast DDS includes: it works on the names.
 ///
 /// What Fast DDS 2.9 leaves there (domain name "fastrtps", the default of the SHM transport;
 /// src/cpp/rtps/transport/shared_mem/SharedMemManager.hpp and SharedMemGlobal.hpp):
@@ -31,6 +32,7 @@ struct ShmCleanupReport {
   std::vector<std::string> removed;  ///< files of dead owners, now deleted
   std::vector<std::string> live;     ///< lock files still held by a live process (kept)
   std::vector<std::string> failed;   ///< stale files that could not be deleted (e.g. EACCES)
+  std::vector<std::string> mapped;   ///< dead owners' segments a live process still maps (kept)
 };
 
 /// Removes, in `dir`, the Fast DDS files whose owner process is gone. A group is the segment or
@@ -42,8 +44,28 @@ struct ShmCleanupReport {
 /// cleanly: Fast DDS reuses it, and a live writer may still map it) and any other name are left
 /// alone. A group with a lock file younger than `min_age` is left alone too: Fast DDS
 /// creates a lock file (open O_CREAT) a moment before it flocks it, and a process starting right
-/// then must not lose its files. Never throws; a missing `dir` gives an empty report.
+/// then must not lose its files. A stale group whose segment a live process still maps
+/// (/proc/<pid>/maps: a sender still writing into a dead listener's port) is kept as well. Never
+/// throws; a missing `dir` gives an empty report.
 ShmCleanupReport RemoveStaleShmFiles(const std::filesystem::path& dir = kDefaultShmDir,
                                      std::chrono::milliseconds min_age = kDefaultShmMinAge);
+
+/// The RTPS port numbering (Fast DDS's PortParameters): a participant `id` of domain `d` listens on
+/// base + domain_gain·d + participant_gain·id + offset (metatraffic and user unicast).
+struct ShmPortNumbers {
+  int base = 7400;
+  int domain_gain = 250;
+  int participant_gain = 2;
+  int offset_metatraffic_unicast = 10;
+  int offset_user_unicast = 11;
+};
+
+/// The lowest participant id, 0..max_id, neither of whose unicast ports in `dir` has a lock file
+/// (`_el`/`_sl`), or -1. Fast DDS's own choice reuses a dead listener's port, whose lock is free;
+/// a live sender that cached that port (and missed the death) then writes into the one the new
+/// participant replaced, and never reaches it. A port without a lock file (closed cleanly) is
+/// fine to reuse. Never throws.
+int FirstShmParticipantIdFree(const std::filesystem::path& dir, int domain_id,
+                              const ShmPortNumbers& ports = {}, int max_id = 119);
 
 }  // namespace skein::dds
