@@ -51,6 +51,27 @@ constexpr int kFinishedAnnouncements = 5;
 constexpr std::int64_t kMaxIdleWaitNs = 2 * cli::kNsPerMs;  // realtime: poll at least this often
 constexpr std::int64_t kProgressSteps = 500;
 constexpr const char* kSetParticipantName = "skein_netem_ctl";  // a change authority
+// A short-lived tool waits less than a process before it counts netem's discovery as stalled.
+constexpr std::chrono::seconds kSetStallAge{4};
+
+// skein-netem set's DDS side: the change out, netem's answers in.
+struct SetEndpoints {
+  explicit SetEndpoints(const config::DdsSettings& s)
+      : participant(s, kSetParticipantName),
+        out(participant, dds::kNetemChangeTopic,
+            dds::MakeWriterQos(s, dds::TopicKind::kNetemChange, {})),
+        answers(participant, dds::kNetemConfigTopic,
+                dds::MakeReaderQos(s, dds::TopicKind::kNetemConfig, {})) {}
+  bool NetemStalled() const {
+    for (const std::string& name : participant.StalledPeers(kSetStallAge)) {
+      if (name == dds::kNetemParticipantName) return true;
+    }
+    return false;
+  }
+  dds::Participant participant;
+  ChangeWriter out;
+  ConfigReader answers;
+};
 
 bool ChangesNetwork(const config::NetemChange& c) { return c.p || c.tau_max_steps || c.links; }
 
@@ -589,18 +610,32 @@ int PublishChange(const SetOptions& options, const cli::DdsOptions& dds_options)
   const dds::NetemChangeReport change{NewRevision(), config::LoadNetemChange(options.change_path)};
   const cli::LoadedDds dds = cli::LoadDds(dds_options);
   cli::InstallStopHandlers();
-  dds::Participant participant(dds.settings, kSetParticipantName);
-  ChangeWriter out(participant, dds::kNetemChangeTopic,
-                   dds::MakeWriterQos(dds.settings, dds::TopicKind::kNetemChange, {}));
-  ConfigReader answers(participant, dds::kNetemConfigTopic,
-                       dds::MakeReaderQos(dds.settings, dds::TopicKind::kNetemConfig, {}));
-  // Both ways matched before writing, so that the answer cannot be missed.
-  if (!cli::PollUntil([&] { return out.matched() > 0 && answers.matched() > 0; },
-                      cli::NowMonotonicNs() + cli::SecondsToNs(options.match_timeout_s))) {
+  // Both ways matched before writing, so that the answer cannot be missed. If discovery with
+  // netem stalls (discovery_stall.h) for kSetStallAge, the participant is built again, within
+  // the same --match-timeout.
+  const std::int64_t match_deadline =
+      cli::NowMonotonicNs() + cli::SecondsToNs(options.match_timeout_s);
+  std::unique_ptr<SetEndpoints> io;
+  const int matched = dds::RunRecreatingOnStall([&](bool recover) {
+    io.reset();
+    io = std::make_unique<SetEndpoints>(dds.settings);
+    const auto ready = [&] {
+      if (recover && io->NetemStalled()) {
+        throw dds::DiscoveryStalled(fmt::format(
+            "discovery stalled: {} discovered {} s ago or more, but none of its endpoints",
+            dds::kNetemParticipantName, std::chrono::seconds(kSetStallAge).count()));
+      }
+      return io->out.matched() > 0 && io->answers.matched() > 0;
+    };
+    return cli::PollUntil(ready, match_deadline) ? 1 : 0;
+  });
+  if (matched == 0) {
     spdlog::error("no running netem found on DDS domain {} within {} s", dds.settings.domain_id,
                   options.match_timeout_s);
     return cli::kExitFailure;
   }
+  ChangeWriter& out = io->out;
+  ConfigReader& answers = io->answers;
   out.Write(dds::ToMsg(change));
   spdlog::info("change published (revision {}); waiting for netem's answer", change.revision);
   std::optional<dds::NetemConfigReport> answer;
