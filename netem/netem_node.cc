@@ -62,12 +62,6 @@ struct SetEndpoints {
             dds::MakeWriterQos(s, dds::TopicKind::kNetemChange, {})),
         answers(participant, dds::kNetemConfigTopic,
                 dds::MakeReaderQos(s, dds::TopicKind::kNetemConfig, {})) {}
-  bool NetemStalled() const {
-    for (const std::string& name : participant.StalledPeers(kSetStallAge)) {
-      if (name == dds::kNetemParticipantName) return true;
-    }
-    return false;
-  }
   dds::Participant participant;
   ChangeWriter out;
   ConfigReader answers;
@@ -620,10 +614,8 @@ int PublishChange(const SetOptions& options, const cli::DdsOptions& dds_options)
     io.reset();
     io = std::make_unique<SetEndpoints>(dds.settings);
     const auto ready = [&] {
-      if (recover && io->NetemStalled()) {
-        throw dds::DiscoveryStalled(fmt::format(
-            "discovery stalled: {} discovered {} s ago or more, but none of its endpoints",
-            dds::kNetemParticipantName, std::chrono::seconds(kSetStallAge).count()));
+      if (recover) {
+        dds::ThrowIfDiscoveryStalled(io->participant, kSetStallAge, dds::kNetemParticipantName);
       }
       return io->out.matched() > 0 && io->answers.matched() > 0;
     };

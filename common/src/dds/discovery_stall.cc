@@ -10,14 +10,16 @@
 
 namespace skein::dds {
 
-void ThrowIfDiscoveryStalled(const Participant& participant) {
-  const std::vector<std::string> stalled = participant.StalledPeers(kDiscoveryStallTimeout);
+void ThrowIfDiscoveryStalled(const Participant& participant, std::chrono::seconds min_age,
+                             std::string_view only_peer) {
+  std::vector<std::string> stalled = participant.StalledPeers(min_age);
+  if (!only_peer.empty())
+    std::erase_if(stalled, [&](const std::string& n) { return n != only_peer; });
   if (stalled.empty()) return;
   throw DiscoveryStalled(fmt::format(
       "discovery stalled: {} authenticated {} s ago or more, but none of {} endpoints has been "
       "discovered",
-      fmt::join(stalled, ", "), kDiscoveryStallTimeout.count(),
-      stalled.size() == 1 ? "its" : "their"));
+      fmt::join(stalled, ", "), min_age.count(), stalled.size() == 1 ? "its" : "their"));
 }
 
 int RunRecreatingOnStall(const std::function<int(bool recover)>& run) {

@@ -34,6 +34,9 @@ TEST(DiscoveryStallTest, APeerIsStalledUntilOneOfItsEndpointsIsDiscovered) {
   // Discovered, with no endpoint at all: stalled for any age it has reached.
   ASSERT_TRUE(WaitUntil([&] { return Has(watcher.StalledPeers(0s), "skein_agent_3"); }));
   EXPECT_TRUE(watcher.StalledPeers(1h).empty()) << "not for an age it has not reached";
+  EXPECT_THROW(ThrowIfDiscoveryStalled(watcher, 0s, "skein_agent_3"), DiscoveryStalled);
+  EXPECT_NO_THROW(ThrowIfDiscoveryStalled(watcher, 0s, kNetemParticipantName)) << "another peer";
+  EXPECT_NO_THROW(ThrowIfDiscoveryStalled(watcher)) << "not stalled for 10 s yet";
   MissionReader reader(quiet, kMissionTopic, MakeReaderQos(s, TopicKind::kMission, {}));
   EXPECT_TRUE(WaitUntil([&] { return watcher.StalledPeers(0s).empty(); }))
       << "its reader was discovered";

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <functional>
 #include <stdexcept>
+#include <string_view>
 
 #include "skein/dds/participant.h"
 
@@ -26,9 +27,11 @@ class DiscoveryStalled : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Throws DiscoveryStalled, naming them, if `participant` has peers stalled for
-/// kDiscoveryStallTimeout (Participant::StalledPeers).
-void ThrowIfDiscoveryStalled(const Participant& participant);
+/// Throws DiscoveryStalled, naming them, if `participant` has peers stalled for `min_age`
+/// (Participant::StalledPeers); with `only_peer`, only if that peer is among them.
+void ThrowIfDiscoveryStalled(const Participant& participant,
+                             std::chrono::seconds min_age = kDiscoveryStallTimeout,
+                             std::string_view only_peer = {});
 
 /// Runs `run(recover)`; while it throws DiscoveryStalled, logs why and runs it again, at most
 /// kMaxDiscoveryRestarts times. `recover` is false on the last run, which must not throw it.
