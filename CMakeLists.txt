@@ -70,7 +70,7 @@ add_library(skein::core ALIAS skein_core)
 
 # --- Config: the only place yaml-cpp appears --------------------------------------------------
 add_library(skein_config common/src/config/load.cc common/src/config/yaml_reader.cc
-  common/src/config/qos.cc common/src/config/netem_change.cc)
+  common/src/config/qos.cc common/src/config/netem_change.cc common/src/config/host.cc)
 target_link_libraries(skein_config PUBLIC skein_core PRIVATE yaml-cpp fmt::fmt
   $<BUILD_INTERFACE:skein_warnings>)
 add_library(skein::config ALIAS skein_config)
@@ -88,20 +88,17 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 set(SKEIN_IDL_OUT ${CMAKE_BINARY_DIR}/idl_gen)
-set(SKEIN_IDL_SOURCES ${SKEIN_IDL_OUT}/skein.cxx ${SKEIN_IDL_OUT}/skeinPubSubTypes.cxx
-  ${SKEIN_IDL_OUT}/skeinTypeObject.cxx)
+# No -typeobject: Fast DDS 2.9 announces its type objects in a form XTypes implementations (Cyclone
+# DDS) refuse, so readers and writers of another vendor would never match (README, "Wire types").
+set(SKEIN_IDL_SOURCES ${SKEIN_IDL_OUT}/skein.cxx ${SKEIN_IDL_OUT}/skeinPubSubTypes.cxx)
 add_custom_command(
   OUTPUT ${SKEIN_IDL_SOURCES} ${SKEIN_IDL_OUT}/skein.h ${SKEIN_IDL_OUT}/skeinPubSubTypes.h
-    ${SKEIN_IDL_OUT}/skeinTypeObject.h
   COMMAND ${CMAKE_COMMAND} -E make_directory ${SKEIN_IDL_OUT}
-  COMMAND ${FASTDDSGEN} -typeobject -replace -d ${SKEIN_IDL_OUT} ${CMAKE_SOURCE_DIR}/idl/skein.idl
-  COMMAND ${CMAKE_COMMAND} -DFILE=${SKEIN_IDL_OUT}/skeinTypeObject.cxx
-    -P ${CMAKE_SOURCE_DIR}/cmake/patch_typeobject.cmake
+  COMMAND ${FASTDDSGEN} -replace -d ${SKEIN_IDL_OUT} ${CMAKE_SOURCE_DIR}/idl/skein.idl
   COMMAND ${CMAKE_COMMAND} -DFILE=${SKEIN_IDL_OUT}/skeinPubSubTypes.cxx
     -P ${CMAKE_SOURCE_DIR}/cmake/patch_pubsubtypes.cmake
-  DEPENDS ${CMAKE_SOURCE_DIR}/idl/skein.idl ${CMAKE_SOURCE_DIR}/cmake/patch_typeobject.cmake
-    ${CMAKE_SOURCE_DIR}/cmake/patch_pubsubtypes.cmake
-  COMMENT "fastddsgen -typeobject idl/skein.idl"
+  DEPENDS ${CMAKE_SOURCE_DIR}/idl/skein.idl ${CMAKE_SOURCE_DIR}/cmake/patch_pubsubtypes.cmake
+  COMMENT "fastddsgen idl/skein.idl"
   VERBATIM)
 add_library(skein_msgs STATIC ${SKEIN_IDL_SOURCES})
 target_include_directories(skein_msgs SYSTEM PUBLIC ${SKEIN_IDL_OUT})
@@ -278,6 +275,7 @@ include(cmake/faults.cmake)
 include(cmake/limits.cmake)
 include(cmake/fuzz.cmake)
 include(cmake/soak.cmake)
+include(cmake/interop.cmake)
 
 # --- Topology generators across implementations ------------------------------------------------
 # The edges the scenario loader generates (skein-print-edges) must equal, in order, those of the
@@ -369,3 +367,6 @@ if(NOT SKEIN_SANITIZE)
     -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
     -DWORK_DIR=${CMAKE_BINARY_DIR}/package_test -P ${CMAKE_SOURCE_DIR}/tests/package/run.cmake)
 endif()
+include(cmake/packaging.cmake)
+include(cmake/docker.cmake)
+include(cmake/netns.cmake)

@@ -386,11 +386,16 @@ AgentNode::AgentNode(const core::SwarmSpec& spec, const config::DdsSettings& dds
 AgentNode::~AgentNode() = default;
 int AgentNode::Run(bool recover_stalls) { return impl_->Run(recover_stalls); }
 
-int RunAgent(const AgentOptions& options) {
+int RunAgent(const AgentOptions& given) {
+  AgentOptions options = given;
+  config::HostConfig host;
+  if (!options.host_config_path.empty()) host = config::LoadHostConfig(options.host_config_path);
+  ApplyHostId(host, &options);
   cli::SetLogName("agent " + std::to_string(options.id));
   const core::SwarmSpec spec = config::LoadSwarmSpec(options.config_path);
   CheckAgentOptions(options, spec);
-  const cli::LoadedDds dds = cli::LoadDds(options.dds);
+  cli::LoadedDds dds = cli::LoadDds(options.dds);
+  config::ApplyHostConfig(host, &dds.settings);
   const core::DelayFreeVerdict verdict = core::CheckDelayFreeStability(spec);
   if (!verdict.stable) {
     spdlog::error("gains not stable without delay: {}", verdict.reason);

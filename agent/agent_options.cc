@@ -7,7 +7,10 @@ namespace skein::agent {
 void AddAgentOptions(CLI::App& app, AgentOptions* o) {
   cli::AddConfigOption(app, &o->config_path)->required();
   cli::AddDdsOptions(app, &o->dds);
-  app.add_option("--id", o->id, "agent id, 1..N")->required();
+  app.add_option("--id", o->id, "agent id, 1..N (required unless the --host-config file has id:)");
+  app.add_option("--host-config", o->host_config_path,
+                 "per-host YAML file (id, interface, discovery_server), e.g. /etc/skein/host.yaml; "
+                 "an --id must equal its id");
   cli::AddModeOption(app, &o->mode);
   app.add_flag("--no-netem", o->no_netem,
                "realtime: read peers' states directly (the real network is the delay)");
@@ -26,6 +29,17 @@ void AddAgentOptions(CLI::App& app, AgentOptions* o) {
                  "this many seconds")
       ->default_str("the QoS lease_duration + 5")
       ->check(cli::Positive());
+}
+
+void ApplyHostId(const config::HostConfig& host, AgentOptions* o) {
+  if (host.id) {
+    if (o->id != 0 && o->id != *host.id) {
+      throw cli::UsageError("--id " + std::to_string(o->id) + " conflicts with id: " +
+                            std::to_string(*host.id) + " in the host file " + host.source);
+    }
+    o->id = *host.id;
+  }
+  if (o->id == 0) throw cli::UsageError("--id is required (or id: in the --host-config file)");
 }
 
 double ResolveTickPhase(const std::string& text, int id, int n) {

@@ -9,14 +9,16 @@
 #include <CLI/CLI.hpp>
 
 #include "skein/cli/app.h"
+#include "skein/config/host.h"
 #include "skein/core/swarm_spec.h"
 
 namespace skein::agent {
 
 struct AgentOptions {
   std::string config_path;
+  std::string host_config_path;  ///< --host-config: the per-host file (skein/config/host.h)
   cli::DdsOptions dds;
-  int id = 0;  ///< 1-based
+  int id = 0;  ///< 1-based; 0 until --id or the host file gives it
   cli::RunMode mode = cli::RunMode::kLockstep;
   bool no_netem = false;            ///< realtime: read peers' states directly
   double mission_timeout_s = 60.0;  ///< how long to wait for the mission
@@ -30,6 +32,11 @@ struct AgentOptions {
 };
 
 void AddAgentOptions(CLI::App& app, AgentOptions* options);
+
+/// Takes the id from the host file when --id was not given; both given must agree (a unit's
+/// instance name and the host file naming different UAVs is a mistake to stop at, not to guess).
+/// @throws cli::UsageError for a conflict, or when neither gives an id.
+void ApplyHostId(const config::HostConfig& host, AgentOptions* options);
 
 /// The tick phase of agent `id` of `n` as a fraction of sigma: the number given, or for "spread"
 /// (id - 1) / n * 0.5, so that agents sharing a few cores do not all wake at once.

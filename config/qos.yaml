@@ -2,7 +2,7 @@
 # the domain, the transports, discovery and the QoS of each topic. Schema: config/README.md
 # ("QoS file"). Every key is optional; the values below are the defaults of
 # skein::config::DdsSettings (common/include/skein/config/qos.h), except domain_id.
-domain_id: 42                 # DDS domain, 0..232; all processes of one swarm must agree
+domain_id: 42                 # DDS domain, 0..230; all processes of one swarm must agree
 transport: shm                # shm | udp | both | xml (xml: transports from the XML profile)
 discovery:
   mode: simple                # simple (multicast SPDP) | server (Fast DDS discovery server)

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- DDS Security governance of every skein domain (0..232), signed by `skein-pki` into
+<!-- DDS Security governance of every skein domain (0..230), signed by `skein-pki` into
      governance.p7s. Why these choices (config/README.md, "Security"):
      - join access control on, no unauthenticated participants: a process without a certificate
        of the skein CA cannot discover, read or write anything;
@@ -18,7 +18,7 @@
   <domain_access_rules>
     <domain_rule>
       <domains>
-        <id_range><min>0</min><max>232</max></id_range>
+        <id_range><min>0</min><max>230</max></id_range>
       </domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>

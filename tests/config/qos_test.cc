@@ -226,7 +226,7 @@ TEST(ParseDdsSettings, EmptyDocumentGivesDefaults) {
 }
 
 TEST(ParseDdsSettings, Overrides) {
-  const DdsSettings s = ParseDdsSettings(R"(domain_id: 232
+  const DdsSettings s = ParseDdsSettings(R"(domain_id: 230
 transport: both
 discovery: {mode: server, server: 10.0.12.255, port: 65535, server_id: 255}
 lease_duration: 0.5
@@ -239,7 +239,7 @@ topics:
   mission: {history: keep_all}
 )",
                                          kSource);
-  EXPECT_EQ(s.domain_id, 232);
+  EXPECT_EQ(s.domain_id, 230);
   EXPECT_EQ(s.transport, DdsSettings::Transport::kBoth);
   EXPECT_EQ(s.discovery, DdsSettings::Discovery::kServer);
   EXPECT_EQ(s.server_address, "10.0.12.255");
@@ -326,10 +326,10 @@ TEST(BadQos, WrongType) {
 }
 
 TEST(BadQos, DomainOutOfRange) {
-  ExpectError("domain_id: 233\n",
-              R"(^qos\.yaml:1:12: domain_id: a DDS domain id .* must be in 0\.\.232, got 233$)");
+  ExpectError("domain_id: 231\n",
+              R"(^qos\.yaml:1:12: domain_id: a DDS domain id must be in 0\.\.230, got 231$)");
   ExpectError("domain_id: -1\n",
-              R"(^qos\.yaml:1:12: domain_id: a DDS domain id .* must be in 0\.\.232, got -1$)");
+              R"(^qos\.yaml:1:12: domain_id: a DDS domain id must be in 0\.\.230, got -1$)");
 }
 
 TEST(BadQos, BadTransportName) {

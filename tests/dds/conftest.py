@@ -31,6 +31,8 @@ DOMAINS = {
     "test_security::test_a_participant_without_credentials_reads_and_writes_nothing": 90,
     "test_security::test_agent_3s_certificate_cannot_publish_as_agent_2": 91,
     "test_security::test_spoof_checks_still_hold_with_security_off": 92,
+    "test_interop::test_a_cyclone_reader_reads_the_swarm_and_a_cyclone_forger_is_refused": 93,
+    "test_interop::test_with_security_only_a_cyclone_reader_with_a_skein_certificate_reads": 94,
 }
 
 

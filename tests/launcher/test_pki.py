@@ -2,6 +2,8 @@
 identity, governance and permissions files that openssl verifies against the CA, each identity
 allowed to publish only what it writes and only in its own partition; re-runs add what is missing
 and replace nothing; the launcher makes the PKI of a run on first use."""
+import base64
+import hashlib
 import os
 import subprocess
 
@@ -11,7 +13,10 @@ from skein_launch import SwarmOptions, pki, run_swarm
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), os.pardir, os.pardir))
 SCRIPT = os.path.join(REPO, "common", "tools", "skein-pki")
-FIXED = ("skein_netem", "skein_ground", "skein_netem_ctl", "skein_observer")
+TOOL = "skein_tool_892700"  # skein-pki's TOOL_ID
+FIXED = ("skein_netem", "skein_ground", "skein_netem_ctl", "skein_observer", TOOL)
+# Agents whose GUID prefix the tool identity's must be below (the launcher's default swarms and more).
+PREFIX_AGENTS = 256
 TIMEOUT_S = 300
 
 
@@ -75,8 +80,49 @@ def test_each_identity_publishes_only_its_topics_in_its_own_partition(made):
     for topic in ("link_sample", "link_status", "clock", "netem_config"):
         assert f"skein/{topic}" in netem
     assert "skein/state" not in netem and "skein/mission" not in netem
-    assert publishes(made, "skein_observer") == ""
-    assert "<topic>*</topic>" in read(made / "skein_observer" / "permissions.xml")
+    for reader in ("skein_observer", TOOL):
+        assert publishes(made, reader) == ""
+        assert "<topic>*</topic>" in read(made / reader / "permissions.xml")
+
+
+def der_item(data, at):
+    """(start of the content, end) of the DER item at `at`."""
+    length, start = data[at + 1], at + 2
+    if length & 0x80:
+        n = length & 0x7F
+        length, start = int.from_bytes(data[start:start + n], "big"), start + n
+    return start, start + length
+
+
+def guid_prefix_head(cert_pem):
+    """The first 6 bytes of the GUID prefix DDS Security derives from a certificate: a 1 bit, then
+    47 bits of SHA-256 over the subject's DER (Fast DDS's PKIDH, as the spec says)."""
+    with open(cert_pem, encoding="ascii") as f:
+        der = base64.b64decode("".join(line for line in f if not line.startswith("-----")))
+    tbs_start, tbs_end = der_item(der, der_item(der, 0)[0])
+    fields, at = [], tbs_start
+    while at < tbs_end:
+        fields.append(at)
+        at = der_item(der, at)[1]
+    if der[fields[0]] == 0xA0:  # the explicit version
+        fields = fields[1:]
+    subject = der[fields[4]:der_item(der, fields[4])[1]]  # serial, signature, issuer, validity, subject
+    md = hashlib.sha256(subject).digest()
+    return bytes([0x80 | md[0] >> 1]) + bytes((md[k] << 7 & 0xFF) | md[k + 1] >> 1 for k in range(5))
+
+
+def test_the_tool_identity_starts_every_handshake_with_a_skein_identity(tmp_path):
+    """The smaller GUID prefix starts the handshake; the tool's must be below every skein identity's
+    (common/tools/skein-pki, TOOL_ID: Fast DDS 2.9 cannot start one with Cyclone DDS)."""
+    d = tmp_path / "pki"
+    p = run_pki(d, "--agents", str(PREFIX_AGENTS))
+    assert p.returncode == 0, p.stderr
+    tool = guid_prefix_head(d / TOOL / "cert.pem")
+    assert tool.hex() == "80000177bcbb", "the prefix skein-pki's comment gives"
+    others = [i for i in os.listdir(d) if (d / i / "cert.pem").exists() and i != TOOL]
+    assert len(others) == PREFIX_AGENTS + len(FIXED) - 1
+    for identity in others:
+        assert guid_prefix_head(d / identity / "cert.pem") > tool, identity
 
 
 def test_rerunning_adds_agents_and_replaces_nothing(made):

@@ -58,8 +58,7 @@ class QosParser : private internal::Reader {
     CheckKeys(top, {"domain_id", "transport", "discovery", "lease_duration", "deadline_factor",
                     "lifespan", "profiles_file", "security", "topics"});
     if (auto item = Find(top, "domain_id")) {
-      s.domain_id = IntIn(*item, 0, kMaxDomainId,
-                          "a DDS domain id (the default RTPS port mapping allows 0..232)");
+      s.domain_id = IntIn(*item, 0, kMaxDomainId, "a DDS domain id");
     }
     if (auto item = Find(top, "transport")) {
       using T = DdsSettings::Transport;

@@ -1,10 +1,17 @@
 #include "skein/dds/participant.h"
 
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
+
+#include <cerrno>
 #include <charconv>
 #include <cstdlib>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
@@ -20,13 +27,41 @@
 #include "skein/cli/log.h"
 #include "skein/dds/link_dst_filter.h"
 #include "skein/dds/shm_cleanup.h"
-#include "skeinTypeObject.h"
 
 namespace skein::dds {
 namespace fdds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
 
 std::string AgentParticipantName(int agent_id) { return "skein_agent_" + std::to_string(agent_id); }
+
+std::string InterfaceIpv4Address(const std::string& name_or_address) {
+  in_addr parsed{};
+  if (inet_pton(AF_INET, name_or_address.c_str(), &parsed) == 1) return name_or_address;
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) {
+    throw std::runtime_error(std::string("cannot list network interfaces: ") +
+                             std::strerror(errno));
+  }
+  std::string found;
+  bool exists = false;
+  for (const ifaddrs* a = list; a != nullptr; a = a->ifa_next) {
+    if (a->ifa_name == nullptr || name_or_address != a->ifa_name) continue;
+    exists = true;
+    if (a->ifa_addr == nullptr || a->ifa_addr->sa_family != AF_INET) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    const auto* in = reinterpret_cast<const sockaddr_in*>(a->ifa_addr);
+    if (inet_ntop(AF_INET, &in->sin_addr, text, sizeof text) != nullptr) {
+      found = text;
+      break;
+    }
+  }
+  freeifaddrs(list);
+  if (found.empty()) {
+    throw std::runtime_error("network interface '" + name_or_address + "' " +
+                             (exists ? "has no IPv4 address" : "does not exist"));
+  }
+  return found;
+}
 
 std::optional<int> ParseAgentParticipantName(std::string_view name) {
   constexpr std::string_view kPrefix = "skein_agent_";
@@ -60,6 +95,8 @@ class Participant::Listener : public fdds::DomainParticipantListener {
       std::lock_guard<std::mutex> lock(mutex_);
       const rtps::GuidPrefix_t& prefix = info.info.m_guid.guidPrefix;
       if (info.status == S::DISCOVERED_PARTICIPANT) {
+        // A discovery server has no endpoints of its own: never a stalled peer.
+        if (servers_.count(prefix) != 0) return;
         peers_.try_emplace(prefix, Peer{info.info.m_participantName.to_string(),
                                         std::chrono::steady_clock::now(), false});
       } else if (info.status != S::CHANGED_QOS_PARTICIPANT) {
@@ -127,6 +164,12 @@ class Participant::Listener : public fdds::DomainParticipantListener {
     }
   }
 
+  // Set before the participant exists, so before any discovery callback.
+  void SetDiscoveryServers(const std::vector<rtps::GuidPrefix_t>& servers) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    servers_.insert(servers.begin(), servers.end());
+  }
+
   std::vector<std::string> StalledPeers(std::chrono::steady_clock::duration min_age) const {
     const auto now = std::chrono::steady_clock::now();
     std::vector<std::string> names;
@@ -177,6 +220,7 @@ class Participant::Listener : public fdds::DomainParticipantListener {
   std::deque<std::string> interned_;
   std::map<rtps::GUID_t, const std::string*> identities_;
   std::map<rtps::GuidPrefix_t, Peer> peers_;
+  std::set<rtps::GuidPrefix_t> servers_;
 };
 
 namespace {
@@ -200,10 +244,9 @@ void RemoveStaleShmOnce(const config::DdsSettings& settings) {
   });
 }
 
-void RegisterTypesOnce() {
+void ConfigureFastDdsLogOnce() {
   static std::once_flag once;
   std::call_once(once, [] {
-    registerskeinTypes();
     // Fast DDS logs to stdout by default, and DDS Security logs every refused peer or endpoint
     // as an error: to stderr with the rest of the log, or it would corrupt a process's stdout
     // (skein-ground --json prints its summary there).
@@ -297,8 +340,16 @@ fdds::DomainParticipantQos MakeQos(const config::DdsSettings& s, const std::stri
           std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
     }
     if (s.transport != config::DdsSettings::Transport::kShm) {
-      qos.transport().user_transports.push_back(
-          std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+      // A companion computer's radio link only (host file `interface:`), not its other networks;
+      // and loopback, which never leaves the host: Fast DDS reaches peers on the same host there
+      // (without it they discover each other but never their endpoints).
+      if (!s.udp_interface.empty()) {
+        const std::string address = InterfaceIpv4Address(s.udp_interface);
+        udp->interfaceWhiteList.push_back(address);
+        if (address != "127.0.0.1") udp->interfaceWhiteList.emplace_back("127.0.0.1");
+      }
+      qos.transport().user_transports.push_back(udp);
     }
   }
   if ((s.transport == config::DdsSettings::Transport::kShm ||
@@ -338,10 +389,15 @@ Participant::Participant(const config::DdsSettings& settings, const std::string&
       name_(name),
       identity_(IdentityFor(settings, name)),
       listener_(std::make_unique<Listener>(&callback_error_)) {
-  RegisterTypesOnce();
+  ConfigureFastDdsLogOnce();
   RemoveStaleShmOnce(settings);
   WarnIfUnsecured(settings);
   const fdds::DomainParticipantQos qos = MakeQos(settings, name, identity_);
+  std::vector<rtps::GuidPrefix_t> servers;
+  for (const auto& server : qos.wire_protocol().builtin.discovery_config.m_DiscoveryServers) {
+    servers.push_back(server.guidPrefix);
+  }
+  listener_->SetDiscoveryServers(servers);
   fdds::StatusMask mask = fdds::StatusMask::none();
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<fdds::DomainId_t>(settings.domain_id), qos, listener_.get(), mask);
@@ -385,6 +441,12 @@ Participant::~Participant() {
 fdds::Topic* Participant::GetTopic(const std::string& topic_name, const fdds::TypeSupport& type) {
   if (const auto it = topics_.find(topic_name); it != topics_.end()) return it->second;
   const std::string& type_name = type.get_type_name();
+  // No type information or type object in discovery: Fast DDS 2.9's are refused by XTypes
+  // implementations ("invalid TYPE_INFORMATION" in Cyclone DDS), so no endpoint would match. Types
+  // match by name, and every skein type is @final (idl/skein.idl). (TypeSupport shares its
+  // TopicDataType, so this changes the type being registered.)
+  type->auto_fill_type_information(false);
+  type->auto_fill_type_object(false);
   if (participant_->find_type(type_name).empty() &&
       type.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("cannot register DDS type " + type_name);

@@ -3,6 +3,10 @@
 // RunRecreatingOnStall.
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -12,6 +16,7 @@
 
 #include "dds_test_support.h"
 #include "skein/dds/discovery_stall.h"
+#include "skein/dds/endpoint.h"
 #include "skein/dds/mission_wait.h"
 #include "skein/dds/participant.h"
 #include "skein/dds/topics.h"
@@ -51,6 +56,53 @@ TEST(DiscoveryStallTest, APeerThatLeavesIsNoLongerStalled) {
   }
   EXPECT_TRUE(WaitUntil([&] { return watcher.StalledPeers(0s).empty(); }))
       << "a deleted participant is forgotten";
+}
+
+// A fast-discovery-server child on 127.0.0.1, killed when this goes out of scope.
+class DiscoveryServer {
+ public:
+  DiscoveryServer(int id, int port) {
+    const std::string id_text = std::to_string(id);
+    const std::string port_text = std::to_string(port);
+    std::vector<char*> argv = {const_cast<char*>(kBinary),           const_cast<char*>("-i"),
+                               const_cast<char*>(id_text.c_str()),   const_cast<char*>("-l"),
+                               const_cast<char*>("127.0.0.1"),       const_cast<char*>("-p"),
+                               const_cast<char*>(port_text.c_str()), nullptr};
+    if (posix_spawn(&pid_, kBinary, nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+  }
+  ~DiscoveryServer() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGTERM);
+    waitpid(pid_, nullptr, 0);
+  }
+  DiscoveryServer(const DiscoveryServer&) = delete;
+  DiscoveryServer& operator=(const DiscoveryServer&) = delete;
+  bool running() const { return pid_ > 0; }
+  static constexpr const char* kBinary = "/usr/bin/fast-discovery-server";
+
+ private:
+  pid_t pid_ = -1;
+};
+
+TEST(DiscoveryStallTest, ADiscoveryServerIsNeverAStalledPeer) {
+  if (access(DiscoveryServer::kBinary, X_OK) != 0) GTEST_SKIP() << "no fast-discovery-server";
+  config::DdsSettings s = TestSettings(132);
+  s.discovery = config::DdsSettings::Discovery::kServer;
+  s.server_id = 7;
+  s.server_port = 21132;
+  const DiscoveryServer server(s.server_id, s.server_port);
+  ASSERT_TRUE(server.running());
+  // Clients of a server discover only the peers they share a topic with, and the server itself,
+  // which has no endpoints of its own: it must not count as stalled.
+  Participant ground(s, kGroundParticipantName);
+  Participant agent(s, AgentParticipantName(3));
+  const QosTiming timing{};
+  Writer<msg::MissionPubSubType, msg::Mission> writer(
+      ground, kMissionTopic, MakeWriterQos(s, TopicKind::kMission, timing));
+  MissionReader reader(agent, kMissionTopic, MakeReaderQos(s, TopicKind::kMission, timing));
+  ASSERT_TRUE(WaitUntil([&] { return writer.matched() == 1; })) << "matched through the server";
+  EXPECT_TRUE(ground.StalledPeers(0s).empty()) << ground.StalledPeers(0s).front();
+  EXPECT_TRUE(agent.StalledPeers(0s).empty()) << agent.StalledPeers(0s).front();
 }
 
 TEST(DiscoveryStallTest, RunsAgainOnAStallAndTheLastRunDoesNotRecover) {

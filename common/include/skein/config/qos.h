@@ -18,9 +18,10 @@ struct TopicQos {
   int history_depth = 16;  ///< KEEP_LAST depth, >= 1
 };
 
-/// The largest DDS domain id of the default RTPS port mapping (PB 7400 + DG 250 * id + offsets
-/// must stay below 65536).
-inline constexpr int kMaxDomainId = 232;
+/// The largest DDS domain id skein accepts: 230, which every vendor's DDS Security documents take
+/// (Cyclone DDS 0.10 refuses a governance or permissions file naming 231 or 232), below the 232 of
+/// the default RTPS port mapping (PB 7400 + DG 250 * id + offsets must stay below 65536).
+inline constexpr int kMaxDomainId = 230;
 
 /// DDS Security (Fast DDS builtin plugins PKI-DH, Access-Permissions, AES-GCM-GMAC) and where the
 /// credentials are. The PKI (made by skein-pki) holds ca.pem, governance.p7s and, per identity,
@@ -57,6 +58,9 @@ struct DdsSettings {
   std::string
       profiles_file;  ///< optional Fast DDS XML; env FASTRTPS_DEFAULT_PROFILES_FILE also works
   SecuritySettings security;
+  /// UDPv4 only on this interface (a name such as wlan0, or its IPv4 address); "" = all. Not a
+  /// QoS file key: it is per host (HostConfig, skein/config/host.h).
+  std::string udp_interface;
 
   TopicQos state{TopicQos::Reliability::kReliable, TopicQos::Durability::kVolatile, false, 64};
   TopicQos link_sample{TopicQos::Reliability::kReliable, TopicQos::Durability::kVolatile, false,

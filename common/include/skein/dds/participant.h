@@ -30,6 +30,11 @@ std::string AgentParticipantName(int agent_id);
 /// The id of "skein_agent_<id>" (decimal, no sign or leading zero, >= 1); nullopt for any other
 /// name.
 std::optional<int> ParseAgentParticipantName(std::string_view name);
+
+/// The IPv4 address for DdsSettings::udp_interface: the text itself if it is an address, else the
+/// first IPv4 address of the interface of that name (the UDP whitelist takes addresses).
+/// @throws std::runtime_error if there is no such interface or it has no IPv4 address.
+std::string InterfaceIpv4Address(const std::string& name_or_address);
 constexpr const char* kNetemParticipantName = "skein_netem";
 constexpr const char* kGroundParticipantName = "skein_ground";
 

@@ -2,7 +2,7 @@
 # networks without multicast). Start the server first:
 #   fast-discovery-server -i 0 -l 127.0.0.1 -p 11811
 # Keys left out take the defaults of config/qos.yaml (schema: config/README.md, "QoS file").
-domain_id: 42                 # DDS domain, 0..232
+domain_id: 42                 # DDS domain, 0..230
 transport: udp                # discovery servers are reached over UDPv4
 discovery:
   mode: server                # every process is a client of the server below
