@@ -387,7 +387,7 @@ AgentNode::~AgentNode() = default;
 int AgentNode::Run(bool recover_stalls) { return impl_->Run(recover_stalls); }
 
 int RunAgent(const AgentOptions& given) {
-  AgentOptions options = given;
+  AgentOptions options = given;  // the host file may set the id
   config::HostConfig host;
   if (!options.host_config_path.empty()) host = config::LoadHostConfig(options.host_config_path);
   ApplyHostId(host, &options);
