@@ -54,6 +54,21 @@ def ensure_pki(build, qos, agents, log=None):
             log("WARNING: DDS Security is OFF in " + qos + ": any process on the network can read, write "
                 "and impersonate; for debugging only")
         return None
+    return make_pki(build, pki_dir, agents)
+
+
+def make_pki(build, pki_dir, agents):
+    """Creates or completes the PKI in pki_dir for `agents` agents (skein-pki); returns pki_dir.
+    LaunchError if skein-pki fails."""
     tools.run_tool([script(build), "--dir", pki_dir, "--agents", str(max(1, agents)), "--quiet"],
                    timeout=PKI_TIMEOUT_S)
     return pki_dir
+
+
+def session_pki(build, agents):
+    """The PKI of a test session: $SKEIN_PKI_DIR, else <build>/pki, made or completed for `agents`
+    agents, and $SKEIN_PKI_DIR set to it so every process finds it. LaunchError if skein-pki fails."""
+    path = os.environ.get("SKEIN_PKI_DIR") or os.path.join(build, "pki")
+    make_pki(build, path, agents)
+    os.environ["SKEIN_PKI_DIR"] = path
+    return path

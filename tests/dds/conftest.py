@@ -4,7 +4,6 @@ pointing at it, so every process, the launcher's and a test's own, finds its cer
 domain per test, and `swarm`, which runs a whole swarm with the skein_launch package into the test's
 tmp dir and fails the test, with every process's end, unless the run went well."""
 import os
-import subprocess
 
 import pytest
 
@@ -13,7 +12,6 @@ from skein_launch import SwarmOptions, commands, pki as launch_pki, run_swarm
 
 # Identities the session's PKI starts with; a swarm with more agents gets them from the launcher.
 PKI_AGENTS = 16
-PKI_TIMEOUT_S = 600
 
 # One DDS domain per test, so that what one test leaves behind cannot disturb the next.
 DOMAINS = {
@@ -50,13 +48,10 @@ def build_dir():
 @pytest.fixture(scope="session", autouse=True)
 def pki(build_dir):
     """The session's PKI directory (made or completed by skein-pki; also $SKEIN_PKI_DIR)."""
-    path = os.environ.get("SKEIN_PKI_DIR") or os.path.join(build_dir, "pki")
-    p = subprocess.run([launch_pki.script(build_dir), "--dir", path, "--agents", str(PKI_AGENTS), "--quiet"],
-                       stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=PKI_TIMEOUT_S)
-    if p.returncode != 0:
-        pytest.fail(f"skein-pki failed (exit {p.returncode}): {p.stderr}")
-    os.environ["SKEIN_PKI_DIR"] = path
-    return path
+    try:
+        return launch_pki.session_pki(build_dir, PKI_AGENTS)
+    except commands.LaunchError as e:
+        pytest.fail(f"skein-pki failed: {e}")
 
 
 @pytest.fixture

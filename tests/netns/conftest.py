@@ -2,7 +2,6 @@
 build dir (SKEIN_BUILD_DIR), a PKI when SKEIN_TEST_SECURITY is not off, and `lab_swarm`, which runs a
 whole realtime swarm with each process in a namespace of its own and checks how it went."""
 import os
-import subprocess
 import sys
 
 import pytest
@@ -13,7 +12,6 @@ import netns_lab  # noqa: E402
 from skein_launch import SwarmOptions, commands, pki as launch_pki, run_swarm  # noqa: E402
 
 SECURITY = os.environ.get("SKEIN_TEST_SECURITY", "on") != "off"
-PKI_TIMEOUT_S = 600
 SCENARIO = os.path.join(netns_lab.REPO, "tests", "data", "realtime_sigma005.yaml")
 # As tests/dds/test_realtime.py: 4 agents, 400 steps of 0.05 s, from up to 2 m away.
 RMS_BOUND_M = 0.1
@@ -46,13 +44,10 @@ def pki(build_dir):
     """The PKI (skein-pki into <build>/pki, also $SKEIN_PKI_DIR), or None with security off."""
     if not SECURITY:
         return None
-    path = os.environ.get("SKEIN_PKI_DIR") or os.path.join(build_dir, "pki")
-    p = subprocess.run([launch_pki.script(build_dir), "--dir", path, "--agents", str(NUM_AGENTS), "--quiet"],
-                       stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=PKI_TIMEOUT_S)
-    if p.returncode != 0:
-        pytest.fail(f"skein-pki failed (exit {p.returncode}): {p.stderr}")
-    os.environ["SKEIN_PKI_DIR"] = path
-    return path
+    try:
+        return launch_pki.session_pki(build_dir, NUM_AGENTS)
+    except commands.LaunchError as e:
+        pytest.fail(f"skein-pki failed: {e}")
 
 
 @pytest.fixture

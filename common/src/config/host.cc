@@ -14,27 +14,8 @@ namespace skein::config {
 namespace {
 
 using internal::Describe;
+using internal::IsDottedQuad;
 using internal::Item;
-
-/// `a.b.c.d`, four decimal parts 0..255 without leading zeros.
-bool IsDottedQuad(const std::string& text) {
-  int parts = 0;
-  std::size_t i = 0;
-  while (true) {
-    const std::size_t start = i;
-    int value = 0;
-    while (i < text.size() && text[i] >= '0' && text[i] <= '9' && i - start < 3) {
-      value = value * 10 + (text[i] - '0');
-      ++i;
-    }
-    const std::size_t digits = i - start;
-    if (digits == 0 || value > 255 || (digits > 1 && text[start] == '0')) return false;
-    ++parts;
-    if (i == text.size()) return parts == 4;
-    if (text[i] != '.' || parts == 4) return false;
-    ++i;
-  }
-}
 
 /// A Linux interface name: 1..15 characters of [A-Za-z0-9_.-], not "." or "..".
 bool IsInterfaceName(const std::string& text) {

@@ -18,28 +18,8 @@ namespace {
 
 using internal::Describe;
 using internal::FormatDouble;
+using internal::IsDottedQuad;
 using internal::Item;
-
-/// True for `a.b.c.d` with four decimal parts 0..255 and no leading zeros (which some resolvers
-/// read as octal).
-bool IsDottedQuad(const std::string& text) {
-  int parts = 0;
-  std::size_t i = 0;
-  while (true) {
-    const std::size_t start = i;
-    int value = 0;
-    while (i < text.size() && text[i] >= '0' && text[i] <= '9' && i - start < 3) {
-      value = value * 10 + (text[i] - '0');
-      ++i;
-    }
-    const std::size_t digits = i - start;
-    if (digits == 0 || value > 255 || (digits > 1 && text[start] == '0')) return false;
-    ++parts;
-    if (i == text.size()) return parts == 4;
-    if (text[i] != '.' || parts == 4) return false;
-    ++i;
-  }
-}
 
 /// Walks the YAML tree of a QoS file and fills DdsSettings; every failure throws ConfigError.
 class QosParser : private internal::Reader {

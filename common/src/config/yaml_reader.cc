@@ -66,6 +66,25 @@ std::string FormatDouble(double value) {
   return out.str();
 }
 
+bool IsDottedQuad(const std::string& text) {
+  int parts = 0;
+  std::size_t i = 0;
+  while (true) {
+    const std::size_t start = i;
+    int value = 0;
+    while (i < text.size() && text[i] >= '0' && text[i] <= '9' && i - start < 3) {
+      value = value * 10 + (text[i] - '0');
+      ++i;
+    }
+    const std::size_t digits = i - start;
+    if (digits == 0 || value > 255 || (digits > 1 && text[start] == '0')) return false;
+    ++parts;
+    if (i == text.size()) return parts == 4;
+    if (text[i] != '.' || parts == 4) return false;
+    ++i;
+  }
+}
+
 std::errc ParseWhole(const std::string& text, std::int64_t& value) {
   return ParseWholeImpl(text, value);
 }

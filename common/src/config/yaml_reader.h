@@ -50,6 +50,9 @@ std::string Describe(const YAML::Node& node);
 /// A number as `operator<<` writes it (0.2, -1, 1e+20).
 std::string FormatDouble(double value);
 
+/// True for `a.b.c.d` with four decimal parts 0..255 and no leading zeros (which some resolvers
+/// read as octal): an IPv4 address as the QoS and host files take it.
+bool IsDottedQuad(const std::string& text);
 /// Parses all of `text` as a decimal integer: std::errc() on success, result_out_of_range if it
 /// does not fit, invalid_argument otherwise (including trailing characters).
 std::errc ParseWhole(const std::string& text, std::int64_t& value);
