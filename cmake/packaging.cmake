@@ -71,9 +71,8 @@ if(NOT SKEIN_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
     SKIP_RETURN_CODE 77)
   add_test(NAME arm64.qemu_mission COMMAND ${CMAKE_SOURCE_DIR}/tests/packaging/arm64_qemu.sh
     --host-build ${CMAKE_BINARY_DIR})
-  # Disabled: the arm64 agent builds and starts under qemu, but there it never discovers the x86
-  # processes' endpoints (EDP), so the mission does not complete; and a cold run cross-builds
-  # for about 30 min on 2 cores. Run the script directly.
+  # Label arm64, left out of the default test preset: a cold run cross-builds skein-agent for about
+  # 30 min on 2 cores (`ctest --test-dir build -L arm64` runs it).
   set_tests_properties(arm64.qemu_mission PROPERTIES LABELS arm64 TIMEOUT 3600 RUN_SERIAL TRUE
-    SKIP_RETURN_CODE 77 DISABLED TRUE)
+    SKIP_RETURN_CODE 77)
 endif()

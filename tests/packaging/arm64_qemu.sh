@@ -102,7 +102,12 @@ ARM_AGENT="$WORK/build/skein-agent"
 head -c 20 "$ARM_AGENT" | od -An -tx1 | tr -d ' \n' | grep -q '^7f454c460201' || fail "not an ELF64"
 # e_machine (bytes 18-19) 0xb7 = EM_AARCH64.
 [[ $(od -An -tx1 -j18 -N2 "$ARM_AGENT" | tr -d ' \n') == b700 ]] || fail "$ARM_AGENT is not aarch64"
-QEMU=(qemu-aarch64-static -L "$SYSROOT")
+# qemu 7.2 fails IP_MULTICAST_IF, which Fast DDS sets on every UDP output socket: without this
+# shim the emulated agent sends nothing unicast (tests/packaging/qemu_multicast_if_shim.c).
+SHIM="$WORK/qemu_multicast_if_shim.so"
+aarch64-linux-gnu-gcc -O2 -Wall -Wextra -Werror -shared -fPIC -o "$SHIM" \
+  "$SRC/tests/packaging/qemu_multicast_if_shim.c" -ldl || fail "cannot cross-compile the qemu shim"
+QEMU=(qemu-aarch64-static -L "$SYSROOT" -E "LD_PRELOAD=$SHIM")
 "${QEMU[@]}" "$ARM_AGENT" --help >/dev/null || fail "the arm64 skein-agent does not start under qemu"
 
 # --- The mission ----------------------------------------------------------------------------------
