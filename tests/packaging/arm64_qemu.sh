@@ -18,7 +18,8 @@ usage: arm64_qemu.sh --host-build DIR [--work DIR] [--sysroot DIR] [--arm64-agen
   --qos FILE         DDS settings (default: config/qos_udp.yaml with security off)
   --mirror URL       Debian mirror (default: http://deb.debian.org/debian)
 Needs root (debootstrap), debootstrap, g++-aarch64-linux-gnu, qemu-user-static, fastddsgen.
-Exit 0 if the mission completed with every arm64 agent's steps, 1 on failure, 77 if skipped.
+Exit 0 if the mission completed with every arm64 agent's steps and equals skein-sim bit for bit,
+1 on failure, 77 if skipped.
 USAGE
 }
 
@@ -141,4 +142,24 @@ PIDS=()
 if [[ $rc -ne 0 ]]; then tail -n 5 "$M"/*.err >&2; fail "a process of the mission failed (exit $rc)"; fi
 /usr/bin/python3 "$SRC/tests/packaging/check_summary.py" "$M/summary.json" --agents 4 \
   --steps "$STEPS" --ground-stats "$M/ground.json" --agent-stats "$M"/agent{1..4}.json || fail "the mission's results"
-phase "arm64 mission completed: agents 1..$ARM_AGENTS ran on aarch64 (qemu)"
+# Lockstep is a pure function of the scenario, and skein builds with -ffp-contract=off (no fused
+# multiply-add on aarch64 either): the mixed run must equal the host's skein-sim bit for bit.
+"$HOST_BUILD/skein-ground" export --db "$M/mission.db" --out "$M/recorded" >/dev/null 2>&1 || fail "export"
+"$HOST_BUILD/skein-sim" --config "$SCENARIO" --steps "$STEPS" --out "$M/sim" >/dev/null 2>&1 || fail "skein-sim"
+/usr/bin/python3 - "$M/recorded/states.csv" "$M/sim/states.csv" <<'PY' || fail "the arm64 agents' states differ from skein-sim's"
+import csv
+import sys
+
+def rows(path):
+    with open(path, newline="", encoding="utf-8") as f:
+        return sorted(csv.DictReader(f), key=lambda r: (int(r["step"]), int(r["agent"])))
+
+cols = ["step", "agent", "x", "y", "z", "vx", "vy", "vz"]
+got, want = rows(sys.argv[1]), rows(sys.argv[2])
+diff = [(a, b) for a, b in zip(got, want) if [a[c] for c in cols] != [b[c] for c in cols]]
+if len(got) != len(want) or diff:
+    print(f"{len(got)} recorded, {len(want)} simulated states; first difference: {diff[:1]}", file=sys.stderr)
+    sys.exit(1)
+print(f"all {len(got)} states equal skein-sim's, digit for digit")
+PY
+phase "arm64 mission completed: agents 1..$ARM_AGENTS ran on aarch64 (qemu), equal to skein-sim bit for bit"
