@@ -23,15 +23,20 @@ def _qos_for_tests():
     with security off. The security tests use SECURED_QOS either way."""
     if os.environ.get("SKEIN_TEST_SECURITY", "on") != "off":
         return SECURED_QOS
-    with open(SECURED_QOS, encoding="utf-8") as f:
-        text = f.read()
-    if "  enabled: true " not in text:
-        raise RuntimeError(f"{SECURED_QOS}: no 'security: enabled: true' to turn off")
     fd, path = tempfile.mkstemp(prefix="skein_qos_insecure_", suffix=".yaml")
     with os.fdopen(fd, "w", encoding="utf-8") as f:
-        f.write(text.replace("  enabled: true ", "  enabled: false", 1))
+        f.write(insecure_text(SECURED_QOS))
     atexit.register(_remove_quietly, path)  # one copy per pytest process, gone when it ends
     return path
+
+
+def insecure_text(qos_path):
+    """The text of the QoS file at qos_path with its `security: enabled: true` turned off."""
+    with open(qos_path, encoding="utf-8") as f:
+        text = f.read()
+    if "  enabled: true " not in text:
+        raise RuntimeError(f"{qos_path}: no 'security: enabled: true' to turn off")
+    return text.replace("  enabled: true ", "  enabled: false", 1)
 
 
 def _remove_quietly(path):

@@ -11,7 +11,7 @@ import os
 import pytest
 
 from skein_launch import Supervisor
-from swarm_checks import SECURED_SKIP, SECURED_SKIP_REASON, recorded_states, repo_path
+from swarm_checks import SECURED_SKIP, SECURED_SKIP_REASON, insecure_text, recorded_states, repo_path
 
 CONFIG = repo_path("tests", "data", "realtime_sigma005.yaml")
 SIGMA_S = 0.05            # the scenario's step period
@@ -39,13 +39,11 @@ def peer():
 
 def udp_qos(tmp_path, secured):
     """config/qos_udp.yaml (Cyclone DDS does not speak Fast DDS's shared memory), security as asked."""
-    with open(repo_path("config", "qos_udp.yaml"), encoding="utf-8") as f:
-        text = f.read()
-    if not secured:
-        assert "  enabled: true " in text, "config/qos_udp.yaml: no 'security: enabled: true' to turn off"
-        text = text.replace("  enabled: true ", "  enabled: false", 1)
-    path = tmp_path / ("qos_udp_secured.yaml" if secured else "qos_udp_insecure.yaml")
-    path.write_text(text, encoding="utf-8")
+    shipped = repo_path("config", "qos_udp.yaml")
+    if secured:
+        return shipped
+    path = tmp_path / "qos_udp_insecure.yaml"
+    path.write_text(insecure_text(shipped), encoding="utf-8")
     return str(path)
 
 

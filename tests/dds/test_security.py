@@ -12,7 +12,8 @@ import subprocess
 import pytest
 
 from skein_launch import Supervisor, commands, start_action
-from swarm_checks import SECURED_QOS as QOS, SECURED_SKIP, SECURED_SKIP_REASON, compare_with_sim, repo_path
+from swarm_checks import (SECURED_QOS as QOS, SECURED_SKIP, SECURED_SKIP_REASON, compare_with_sim, insecure_text,
+                          repo_path)
 
 CONFIG = repo_path("config", "paper_switching_tau2.yaml")
 STEPS = 200
@@ -113,7 +114,7 @@ def test_agent_3s_certificate_cannot_publish_as_agent_2(swarm, build_dir, domain
 
 def test_spoof_checks_still_hold_with_security_off(swarm, build_dir, domain, tmp_path):
     qos = tmp_path / "qos_off.yaml"
-    qos.write_text(open(QOS, encoding="utf-8").read().replace("  enabled: true ", "  enabled: false"))
+    qos.write_text(insecure_text(QOS), encoding="utf-8")
     logs = tmp_path / "inject"
     logs.mkdir()
     hostile = [("all", "skein_inject", 2), ("future", "skein_agent_2", 2), ("nan", "skein_agent_3", 3)]
