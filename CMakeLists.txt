@@ -56,6 +56,7 @@ add_library(skein_core
   common/src/core/stability.cc
   common/src/core/delay_margin.cc
   common/src/core/mean_square.cc
+  common/src/core/mean_square_ring.cc
   common/src/core/lyapunov.cc
   common/src/core/algorithm1.cc
   common/src/core/sample_check.cc
@@ -164,6 +165,7 @@ set(SKEIN_TEST_SOURCES
   tests/core/stability_test.cc
   tests/core/delay_margin_test.cc
   tests/core/mean_square_test.cc
+  tests/core/mean_square_ring_test.cc
   tests/core/paper_reproduction_test.cc
   tests/core/agent_controller_test.cc
   tests/core/sample_check_test.cc

@@ -117,6 +117,12 @@ std::string Fixed(double v, int digits = 6) {
   return os.str();
 }
 
+std::string Sci(double v) {
+  std::ostringstream os;
+  os << std::scientific << std::setprecision(1) << v;
+  return os.str();
+}
+
 }  // namespace
 
 void AddAnalyzeOptions(CLI::App& app, AnalyzeOptions* o) {
@@ -154,6 +160,14 @@ void AddAnalyzeOptions(CLI::App& app, AnalyzeOptions* o) {
                  "seed of the Monte Carlo and sampled parts (default: the config's seed)");
   app.add_flag("--skip-monte-carlo", o->skip_monte_carlo,
                "skip the Lyapunov exponents and Algorithm 1");
+  app.add_flag(
+      "--general-path", o->general_path,
+      "no structured fast paths (ring Fourier mean square, per-mode and compact constant-delay "
+      "companions): the general solvers only");
+  app.add_option("--arnoldi-max-krylov", o->arnoldi_max_krylov,
+                 "mean square: Arnoldi Krylov space size (0: automatic)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, kMaxCount));
 }
 
 Report BuildReport(const AnalyzeOptions& o) {
@@ -174,6 +188,7 @@ Report BuildReport(const AnalyzeOptions& o) {
     r.margin_options.tau_cap = o.tau_cap;
     r.margin_options.exhaustive_budget = o.exhaustive_budget;
     r.margin_options.seed = seed;
+    r.margin_options.use_structure = !o.general_path;
     r.margin_options.progress = Progress;
     for (const DelayClass c : kClasses) {
       r.margins.push_back(core::CalcConstantDelayMargin(topology, r.spec.gains, r.spec.sigma_s, c,
@@ -185,6 +200,8 @@ Report BuildReport(const AnalyzeOptions& o) {
     ms.tau_cap = o.mean_square_cap;
     ms.dense_limit = o.dense_limit;
     ms.laws = laws;
+    ms.use_structure = !o.general_path;
+    ms.max_krylov = o.arnoldi_max_krylov;
     ms.progress = Progress;
     r.mean_square = core::ScanMeanSquare(r.spec, topology, ms);
     r.timings.emplace_back("mean_square", lap.Lap());
@@ -267,10 +284,22 @@ void PrintText(const Report& r, std::ostream& out) {
   for (const auto& m : r.mean_square.per_tau) {
     if (!m.available) continue;
     out << "  tau_m = " << std::setw(2) << m.tau_m << ": rho(T) = " << Fixed(m.radius, 6) << "  ("
-        << m.method << ", dim " << m.dimension << (m.converged ? "" : ", NOT converged") << ")\n";
+        << m.method << ", dim " << m.dimension;
+    if (!m.converged) {
+      out << ", NOT converged, residual " << Sci(m.residual);
+    } else if (m.bound != "dense") {
+      out << ", " << m.bound << " +- " << Sci(m.error_bound);
+    }
+    out << ")\n";
   }
-  out << "  mean-square margin: " << (r.mean_square.cap_hit ? ">= " : "") << r.mean_square.margin
-      << "\n";
+  out << "  mean-square margin: " << (r.mean_square.cap_hit ? ">= " : "") << r.mean_square.margin;
+  if (r.mean_square.margin_proven) {
+    out << " (proven: every radius it rests on converged)\n";
+  } else {
+    out << " UNPROVEN (not established at tau_m =";
+    for (const int t : r.mean_square.unproven_tau) out << " " << t;
+    out << ")\n";
+  }
   if (r.monte_carlo) {
     out << "\nTop Lyapunov exponent (Monte Carlo, log growth per step, 95% CI)\n";
     for (const auto& l : r.lyapunov) {
@@ -341,11 +370,16 @@ json ReportToJson(const Report& r) {
                        {"method", m.method},
                        {"dimension", m.dimension},
                        {"converged", m.converged},
-                       {"residual", m.residual}});
+                       {"residual", m.residual},
+                       {"bound", m.bound},
+                       {"error_bound", m.error_bound}});
   }
   j["mean_square_radius"] = std::move(radius);
   j["mean_square_margin"] = r.mean_square.margin;
+  j["mean_square_margin_proven"] = r.mean_square.margin_proven;
   j["mean_square"] = {{"cap_hit", r.mean_square.cap_hit},
+                      {"margin_proven", r.mean_square.margin_proven},
+                      {"unproven_tau", r.mean_square.unproven_tau},
                       {"delay_laws", core::ScanDelayLawsName(r.mean_square.laws)},
                       {"link_method", r.mean_square.link_method},
                       {"per_tau", std::move(per_tau)}};

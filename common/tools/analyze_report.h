@@ -37,6 +37,10 @@ struct AnalyzeOptions {
   /// Seed of the Monte Carlo and sampled parts; default: the config's.
   std::optional<std::uint64_t> seed;
   bool skip_monte_carlo = false;  ///< no Lyapunov exponents, no Algorithm 1
+  /// Skip the structured fast paths (ring Fourier mean square): the general path, as reference and
+  /// as the benchmark's in-run peer.
+  bool general_path = false;
+  int arnoldi_max_krylov = 0;  ///< mean square: Arnoldi Krylov size, 0 = automatic
 };
 
 void AddAnalyzeOptions(CLI::App& app, AnalyzeOptions* options);
@@ -68,7 +72,10 @@ void PrintText(const Report& report, std::ostream& out);
 /// mode_spectral_radius_max, mode_radius_lambda_at_max, mode_radius_method, mode_lambda_count,
 /// lambda_max_laplacian, lemma1_bound, suggested_gains (only when not Jury-stable; null if none
 /// found), constant_delay_margin {internal, channel, both, tau_cap, exhaustive_budget, details},
-/// mean_square_radius [per tau_m, null if unavailable], mean_square_margin, mean_square {...},
+/// mean_square_radius [per tau_m, null if unavailable], mean_square_margin,
+/// mean_square_margin_proven, mean_square {cap_hit, delay_laws, link_method, margin_proven,
+/// unproven_tau [...], per_tau [{tau_m, radius, method, dimension, converged, residual, bound,
+/// error_bound}]},
 /// lyapunov [...] and algorithm1 {...} (null when skipped), timings_s. Non-finite numbers are null.
 nlohmann::json ReportToJson(const Report& report);
 

@@ -7,6 +7,8 @@
 //                                        (0 internal, 1 channel, 2 both), tau cap 8, budget 1e5
 //   BM_Analysis_MeanSquareRadius/tau_m   rho(T) of Q -> E[Phi Q Phi^T] at one delay bound
 //   BM_Analysis_MeanSquareScan           the scan tau_m = 0..12 (skein-analyze's mean_square part)
+//   BM_Analysis_RingMeanSquareRadius     rho(T) on an N-ring, ring Fourier path vs general path
+//   BM_Analysis_RingConstantDelayMargin  one class's margin on an N-ring, structured vs full rho
 //
 // DoNotOptimize takes addresses: with GCC 12 -O2, Debian's Google Benchmark 1.7.1 DoNotOptimize on
 // a double lvalue (its "+m,r" asm constraint) left garbage in that double.
@@ -17,6 +19,7 @@
 #include <benchmark/benchmark.h>
 
 #include <string>
+#include <vector>
 
 #include "skein/config/load.h"
 #include "skein/core/delay_margin.h"
@@ -85,7 +88,71 @@ void BM_Analysis_MeanSquareScan(benchmark::State& state) {
   state.counters["margin"] = margin;
 }
 
+// The mean-square radius at one tau_m on an N-ring (the paper's gains, p = 0.7, delays uniform on
+// {0..tau_m}), by the ring Fourier path (general = 0) or the general reduced + automorphism path
+// (general = 1, dense up to --dense-limit 700, Arnoldi beyond), the in-run peer.
+void BM_Analysis_RingMeanSquareRadius(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int tau_m = static_cast<int>(state.range(1));
+  const bool general = state.range(2) != 0;
+  SwarmSpec base = PaperSpec();
+  base.num_agents = n;
+  base.edges.clear();
+  for (int i = 0; i < n; ++i) base.edges.push_back({i, (i + 1) % n});
+  const SwarmSpec spec = MakeDelayScanSpec(base, tau_m, ScanDelayLaws::kAllUniform);
+  const Topology topology(n, spec.edges);
+  MeanSquareOptions options;
+  options.use_structure = !general;
+  MeanSquareRadius r;
+  for (auto _ : state) {
+    r = CalcMeanSquareRadius(spec, topology, options);
+    benchmark::DoNotOptimize(&r);
+  }
+  state.SetLabel(r.method + ", dim " + std::to_string(r.dimension) +
+                 (r.converged ? "" : ", NOT converged"));
+  state.counters["rho"] = r.radius;
+}
+
+// The constant-delay margin of one class on an N-ring with the structured rho (per-mode for equal
+// delays, compact companion otherwise; general = 0) or the full companion (general = 1).
+void BM_Analysis_RingConstantDelayMargin(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto delay_class = static_cast<DelayClass>(state.range(1));
+  std::vector<Edge> edges;
+  for (int i = 0; i < n; ++i) edges.push_back({i, (i + 1) % n});
+  const Topology topology(n, edges);
+  DelayMarginOptions options;
+  options.tau_cap = 8;
+  options.exhaustive_budget = 1e5;
+  options.seed = PaperSpec().seed;
+  options.use_structure = state.range(2) == 0;
+  int margin = 0;
+  for (auto _ : state) {
+    margin = CalcConstantDelayMargin(topology, PaperSpec().gains, PaperSpec().sigma_s,
+                                     delay_class, options)
+                 .margin;
+    benchmark::DoNotOptimize(margin);
+  }
+  state.SetLabel(DelayClassName(delay_class) + ", margin " + std::to_string(margin));
+}
+
 BENCHMARK(BM_Analysis_DelayFree)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Analysis_RingMeanSquareRadius)
+    ->ArgNames({"N", "tau_m", "general"})
+    ->Args({16, 4, 0})
+    ->Args({16, 4, 1})
+    ->Args({64, 4, 0})
+    ->Args({64, 4, 1})
+    ->Args({64, 12, 0})
+    ->Args({256, 12, 0})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Analysis_RingConstantDelayMargin)
+    ->ArgNames({"N", "class", "general"})
+    ->Args({16, 0, 0})
+    ->Args({16, 0, 1})
+    ->Args({64, 0, 0})
+    ->Args({64, 0, 1})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Analysis_ConstantDelayMargin)
     ->ArgName("class")
     ->DenseRange(0, 2)

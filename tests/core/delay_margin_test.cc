@@ -129,6 +129,41 @@ TEST(DelayMarginTest, ReducedCompanionMatchesFullPhi) {
   }
 }
 
+TEST(DelayMarginTest, PerModeAndCompactPathsMatchFullPhi) {
+  // Uniform assignments on regular graphs take the per-mode path (rings N = 3..10, the complete
+  // K5, a 3-regular prism), the others the compact companion; all against the full Phi of Eq. 14.
+  const SwarmSpec spec = testing::PaperSpec();
+  std::vector<Topology> graphs;
+  for (int n = 3; n <= 10; ++n) {
+    std::vector<Edge> e;
+    for (int i = 0; i < n; ++i) e.push_back({i, (i + 1) % n});
+    graphs.emplace_back(n, e);
+  }
+  graphs.emplace_back(
+      5, std::vector<Edge>{
+             {0, 1}, {0, 2}, {0, 3}, {0, 4}, {1, 2}, {1, 3}, {1, 4}, {2, 3}, {2, 4}, {3, 4}});
+  graphs.emplace_back(
+      6, std::vector<Edge>{{0, 1}, {1, 2}, {2, 0}, {3, 4}, {4, 5}, {5, 3}, {0, 3}, {1, 4}, {2, 5}});
+  graphs.emplace_back(5, std::vector<Edge>{{0, 1}, {0, 2}, {0, 3}, {3, 4}, {1, 2}});
+  for (const Topology& t : graphs) {
+    for (int a = 0; a <= 3; ++a) {
+      for (int b = 0; b <= 3; ++b) {
+        ConstantDelays d = ConstantDelays::Zero(t);
+        std::fill(d.internal.begin(), d.internal.end(), a);
+        std::fill(d.channel.begin(), d.channel.end(), b);
+        EXPECT_NEAR(CalcConstantDelaySpectralRadius(t, spec.gains, spec.sigma_s, d),
+                    FullPhiRadius(t, spec.gains, spec.sigma_s, d), 1e-9)
+            << t.num_agents() << " " << a << " " << b;
+        d.internal[0] = a + 2;  // one agent delayed more: the compact path
+        d.channel[1] = b + 1;
+        EXPECT_NEAR(CalcConstantDelaySpectralRadius(t, spec.gains, spec.sigma_s, d),
+                    FullPhiRadius(t, spec.gains, spec.sigma_s, d), 1e-9)
+            << t.num_agents() << " " << a << " " << b;
+      }
+    }
+  }
+}
+
 TEST(DelayMarginTest, CharPolyRootsAreCompanionEigenvalues) {
   const SwarmSpec spec = testing::PaperSpec();
   const Topology ring(spec.num_agents, spec.edges);

@@ -169,12 +169,16 @@ TEST(MeanSquareTest, ReductionsAgreeWithFullDenseOperator) {
     const MeanSquareRadius a = CalcMeanSquareRadius(s, ring, full);
     EXPECT_EQ(a.method, "dense");
     EXPECT_EQ(a.group_order, 1);
-    const MeanSquareRadius b = CalcMeanSquareRadius(s, ring);
+    MeanSquareOptions general;  // the general reduced + automorphism path, not ring_fourier
+    general.use_structure = false;
+    const MeanSquareRadius b = CalcMeanSquareRadius(s, ring, general);
+    EXPECT_EQ(b.method, "dense");
     EXPECT_EQ(b.representation, "reduced");
     EXPECT_EQ(b.group_order, 8);
     EXPECT_NEAR(a.radius, b.radius, 1e-10) << tau;
     MeanSquareOptions arnoldi;
     arnoldi.dense_limit = 0;
+    arnoldi.use_structure = false;
     const MeanSquareRadius c = CalcMeanSquareRadius(s, ring, arnoldi);
     EXPECT_EQ(c.method, "arnoldi");
     EXPECT_TRUE(c.converged);

@@ -76,8 +76,12 @@ struct Neighbour {
 
 class Evaluator {
  public:
-  Evaluator(const Topology& topology, const Gains& gains, double sigma_s)
-      : topology_(topology), gains_(gains), sigma_(sigma_s), n_(topology.num_agents()) {
+  Evaluator(const Topology& topology, const Gains& gains, double sigma_s, bool structured = true)
+      : topology_(topology),
+        gains_(gains),
+        sigma_(sigma_s),
+        n_(topology.num_agents()),
+        structured_(structured) {
     in_.resize(n_);
     for (int i = 0; i < n_; ++i) {
       const int* nb = topology.neighbours_begin(i);
@@ -112,10 +116,104 @@ class Evaluator {
     return f;
   }
 
+  // rho of the reduced companion matrix. Two exact shortcuts with the same non-zero spectrum:
+  //  - equal internal delays a and equal channel delays b on a regular graph (degree g):
+  //    I + D = (1 + g) I and W = V diag(mu) V^T, so det[(z-1)^2 I + q(z) ((1 + g) z^-a I - W z^-b)]
+  //    = prod over the eigenvalues mu of W of the scalar (z-1)^2 + q(z) ((1 + g) z^-a - mu z^-b):
+  //    per mode a companion of size max(a, b) + 2 (on a ring mu = 2 cos(2 pi s / N));
+  //  - otherwise the compact companion, which keeps of agent j only the lags that are read
+  //    (CompactCompanion); the lags nobody reads form a nilpotent block of the full companion.
   double Rho(const ConstantDelays& d) const {
-    const Eigen::MatrixXd f = Companion(d);
+    if (structured_ && IsUniform(d) && RegularModes() != nullptr) return RhoPerMode(d);
+    const Eigen::MatrixXd f = structured_ ? CompactCompanion(d) : Companion(d);
     Eigen::EigenSolver<Eigen::MatrixXd> es(f, /*computeEigenvectors=*/false);
     return es.eigenvalues().cwiseAbs().maxCoeff();
+  }
+
+  // The reduced companion on the state [x_j(t+1), x_j(t), ..., x_j(t - D_j)] per agent j, with
+  // D_j the largest delay with which x_j is read (by j itself or through a channel j -> i).
+  Eigen::MatrixXd CompactCompanion(const ConstantDelays& d) const {
+    std::vector<int> offset(n_ + 1, 0), lags(n_, 0);
+    for (int i = 0; i < n_; ++i) {
+      lags[i] = std::max(lags[i], d.internal[i]);
+      for (const Neighbour& nb : in_[i]) lags[nb.j] = std::max(lags[nb.j], d.channel[nb.channel]);
+    }
+    for (int j = 0; j < n_; ++j) offset[j + 1] = offset[j] + lags[j] + 2;
+    const int dim = offset[n_];
+    Eigen::MatrixXd f = Eigen::MatrixXd::Zero(dim, dim);
+    const double a_lag = sigma_ * (sigma_ * gains_.k1 - gains_.k2);  // on x_j(t - l)
+    const double a_lead = sigma_ * gains_.k2;                        // on x_j(t - l + 1)
+    for (int i = 0; i < n_; ++i) {
+      const int row = offset[i];
+      auto add_atom = [&](int j, int l, double c) {
+        f(row, offset[j] + l) += c * a_lead;
+        f(row, offset[j] + l + 1) += c * a_lag;
+      };
+      f(row, row) += 2.0;
+      f(row, row + 1) -= 1.0;
+      add_atom(i, d.internal[i], -(1.0 + topology_.degree(i)));
+      for (const Neighbour& nb : in_[i]) add_atom(nb.j, d.channel[nb.channel], 1.0);
+      for (int m = 0; m <= lags[i]; ++m) f(row + m + 1, row + m) = 1.0;
+    }
+    return f;
+  }
+
+  bool IsUniform(const ConstantDelays& d) const {
+    for (const int v : d.internal) {
+      if (v != d.internal[0]) return false;
+    }
+    for (const int v : d.channel) {
+      if (v != d.channel[0]) return false;
+    }
+    return true;
+  }
+
+  // The distinct adjacency eigenvalues of a regular graph (null if not regular or too large for a
+  // dense symmetric eigen-solve to pay off).
+  const std::vector<double>* RegularModes() const {
+    if (!modes_checked_) {
+      modes_checked_ = true;
+      bool regular = n_ >= 1 && n_ <= 2048;
+      for (int i = 0; i < n_ && regular; ++i) regular = topology_.degree(i) == topology_.degree(0);
+      if (regular) {
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(topology_.CalcAdjacency(),
+                                                          Eigen::EigenvaluesOnly);
+        for (Eigen::Index k = 0; k < es.eigenvalues().size(); ++k) {
+          const double mu = es.eigenvalues()[k];
+          if (modes_.empty() || mu - modes_.back() > 1e-12 * (1.0 + std::abs(mu))) {
+            modes_.push_back(mu);
+          }
+        }
+        has_modes_ = true;
+      }
+    }
+    return has_modes_ ? &modes_ : nullptr;
+  }
+
+  double RhoPerMode(const ConstantDelays& d) const {
+    const int a = d.internal.empty() ? 0 : d.internal[0];
+    const int b = d.channel.empty() ? 0 : d.channel[0];
+    const int dim = std::max(a, b) + 2;
+    const double a_lag = sigma_ * (sigma_ * gains_.k1 - gains_.k2);
+    const double a_lead = sigma_ * gains_.k2;
+    const double self = -(1.0 + (n_ > 0 ? topology_.degree(0) : 0));
+    double rho = 0.0;
+    Eigen::MatrixXd f(dim, dim);
+    for (const double mu : *RegularModes()) {
+      f.setZero();
+      f(0, 0) = 2.0;
+      f(0, 1) = -1.0;
+      f(0, a) += self * a_lead;
+      f(0, a + 1) += self * a_lag;
+      if (!d.channel.empty()) {
+        f(0, b) += mu * a_lead;
+        f(0, b + 1) += mu * a_lag;
+      }
+      for (int m = 1; m < dim; ++m) f(m, m - 1) = 1.0;
+      Eigen::EigenSolver<Eigen::MatrixXd> es(f, false);
+      rho = std::max(rho, es.eigenvalues().cwiseAbs().maxCoeff());
+    }
+    return rho;
   }
 
   Eigen::VectorXd CharPoly(const ConstantDelays& d) const {
@@ -191,7 +289,11 @@ class Evaluator {
   Gains gains_;
   double sigma_;
   int n_;
+  bool structured_;
   std::vector<std::vector<Neighbour>> in_;
+  mutable bool modes_checked_ = false;
+  mutable bool has_modes_ = false;
+  mutable std::vector<double> modes_;
 
   const std::vector<Complex>& Twiddles(int m) const {
     if (static_cast<int>(twiddles_.size()) <= m) twiddles_.resize(m + 1);
@@ -549,7 +651,7 @@ std::string DelayClassName(DelayClass c) {
 DelayMarginResult CalcConstantDelayMargin(const Topology& topology, const Gains& gains,
                                           double sigma_s, DelayClass delay_class,
                                           const DelayMarginOptions& options) {
-  const Evaluator eval(topology, gains, sigma_s);
+  const Evaluator eval(topology, gains, sigma_s, options.use_structure);
   const SlotSpace space(topology, delay_class,
                         CalcGraphAutomorphisms(topology, options.max_group_order));
   const int k = space.size();

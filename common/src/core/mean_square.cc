@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "skein/core/delay_margin.h"
+#include "skein/core/mean_square_ring.h"
 
 namespace skein::core {
 namespace {
@@ -84,12 +85,15 @@ MeanSquareRadius Radius(const std::function<void(const Eigen::VectorXd&, Eigen::
     r.method = "dense";
     return r;
   }
+  const int krylov = options.max_krylov > 0 ? options.max_krylov : KrylovSize(dim);
   const DominantEigenvalue d =
-      CalcDominantEigenvalue(apply, start, KrylovSize(dim), options.max_restarts, options.tol);
+      CalcDominantEigenvalue(apply, start, krylov, options.max_restarts, options.tol);
   r.radius = d.modulus;
   r.residual = d.residual;
   r.converged = d.converged;
   r.method = "arnoldi";
+  r.bound = "residual";
+  r.error_bound = d.residual;
   return r;
 }
 
@@ -521,6 +525,22 @@ MeanSquareRadius CalcMeanSquareRadius(const SwarmSpec& spec, const Topology& top
   const auto rep = options.reduce ? MeanSquareOperator::Representation::kReduced
                                   : MeanSquareOperator::Representation::kFull;
   if (spec.link.kind == LinkModelSpec::Kind::kBernoulli) {
+    if (options.reduce && options.use_structure && IsSymmetricRing(topology, delays)) {
+      const RingMeanSquareRadius ring = CalcRingMeanSquareRadius(
+          topology, spec.gains, spec.sigma_s, delays, spec.link.p, options.ring_tol);
+      result.radius = 0.5 * (ring.lower + ring.upper);
+      result.error_bound = 0.5 * (ring.upper - ring.lower);
+      result.bound = "bracket";
+      result.converged = ring.upper - ring.lower <= options.ring_tol * ring.upper * (1.0 + 1e-9);
+      result.method = "ring_fourier";
+      result.state_dim = topology.num_agents() * (tau_m + 2);
+      result.group_order = 2 * topology.num_agents();
+      // The blocks of the mean part: one (tau_m + 2)^2 Stein equation per Fourier mode.
+      result.dimension = static_cast<long long>(ring.modes) * (tau_m + 2) * (tau_m + 2);
+      result.representation = "reduced";
+      result.tau_m = tau_m;
+      return result;
+    }
     const MeanSquareOperator op(topology, spec.gains, spec.sigma_s, tau_m, delays,
                                 std::vector<double>(num_edges, spec.link.p), rep);
     const int n = op.state_dim();
@@ -642,8 +662,14 @@ MeanSquareScan ScanMeanSquare(const SwarmSpec& spec, const Topology& topology,
     if (options.progress) {
       std::ostringstream os;
       os << "mean-square tau_m=" << tau << ": rho(T) = " << r.radius << " (" << r.method << ", dim "
-         << r.dimension << ")";
+         << r.dimension << (r.converged ? "" : ", NOT converged") << ")";
       options.progress(os.str());
+    }
+    // The verdict rho < 1 (or not) is established only if the radius converged and its error
+    // bound does not straddle 1.
+    if (!r.converged || !(std::abs(r.radius - 1.0) > r.error_bound)) {
+      scan.margin_proven = false;
+      scan.unproven_tau.push_back(tau);
     }
     if (!(r.radius < 1.0)) {
       scan.margin = tau - 1;

@@ -49,7 +49,14 @@ Eigen::VectorXd CalcConstantDelayCharPoly(const Topology& topology, const Gains&
 bool IsSchurStable(const Eigen::VectorXd& coeffs, double radius = 1.0);
 
 /// rho(Phi) for a constant assignment (with every base link alive), from the eigenvalues of the
-/// reduced companion matrix (equivalently of Phi built for tau_m = the largest delay used).
+/// reduced companion matrix (equivalently of Phi built for tau_m = the largest delay used), via
+/// two exact reductions with the same non-zero spectrum: on a regular graph with equal internal
+/// delays a and equal channel delays b, W = V diag(mu) V^T splits the determinant of
+/// CalcConstantDelayCharPoly into one scalar factor per adjacency eigenvalue mu,
+/// (z-1)^2 + sigma (sigma k1 - k2 + k2 z) ((1 + d) z^-a - mu z^-b), a companion of size
+/// max(a, b) + 2 per mode (on a ring mu = 2 cos(2 pi s / N)); otherwise the companion keeps of
+/// each agent j only the lags 0..D_j + 1 with D_j the largest delay x_j is read with (the lags
+/// nobody reads only add zero eigenvalues).
 double CalcConstantDelaySpectralRadius(const Topology& topology, const Gains& gains, double sigma_s,
                                        const ConstantDelays& delays);
 
@@ -77,6 +84,10 @@ struct DelayMarginOptions {
   double sample_work_budget = 2e9;  ///< estimated flops per tau spent on random samples
   std::uint64_t seed = 1;           ///< for the sampled search
   int max_group_order = 5040;       ///< see CalcGraphAutomorphisms
+  /// Exact shortcuts for rho (same non-zero spectrum, see CalcConstantDelaySpectralRadius): per
+  /// Laplacian mode for equal delays on a regular graph, else the companion of the lags read.
+  /// Off: the full reduced companion of dimension N (L + 2) (the general path, a benchmark peer).
+  bool use_structure = true;
   std::function<void(const std::string&)> progress;  ///< optional progress lines
 };
 

@@ -152,8 +152,15 @@ struct MeanSquareOptions {
   /// Use the reduced (consistent-state) representation and the graph automorphisms that preserve
   /// the link and delay laws (Bernoulli links only). Off: the full Phi operator, no symmetry.
   bool reduce = true;
+  /// With reduce: on a symmetric ring (IsSymmetricRing) use the Fourier / rank-2 bisection of
+  /// mean_square_ring.h (method "ring_fourier") instead of the dense or Arnoldi solve. Off: the
+  /// general path (kept as the reference and as the benchmark's peer).
+  bool use_structure = true;
   double tol = 1e-10;  ///< Arnoldi residual tolerance, relative to |theta|
   int max_restarts = 3;
+  /// Arnoldi Krylov space size; 0: automatic (about 2e7 doubles of basis, within [30, 400]).
+  int max_krylov = 0;
+  double ring_tol = 1e-12;  ///< ring_fourier: bisection bracket width relative to the radius
   /// Gilbert–Elliott links: the Markov-jump operator over the 2^|E| joint link states is built
   /// when |E| <= this; otherwise the result is "not available".
   int gilbert_elliott_max_edges = 6;
@@ -165,12 +172,25 @@ struct MeanSquareRadius {
   int tau_m = 0;
   bool available = true;
   double radius = 0.0;         ///< rho(T); NaN if !available
-  std::string method;          ///< "dense", "arnoldi" or "not_available"
+  std::string method;          ///< "dense", "arnoldi", "ring_fourier" or "not_available"
   std::string representation;  ///< "full" or "reduced"
   int state_dim = 0;           ///< n of the representation used
   int group_order = 1;         ///< state permutations used for the symmetry reduction
-  long long dimension = 0;     ///< dimension of the eigenproblem solved
-  double residual = 0.0;       ///< Arnoldi only
+  /// Dimension of the eigenproblem solved (ring_fourier: Fourier modes x (tau_m + 2)^2, the
+  /// block-diagonal mean part; the secular matrix is 2 x 2).
+  long long dimension = 0;
+  double residual = 0.0;       ///< Arnoldi only: ||A x - theta x|| of the unit Ritz vector
+  /// What `radius` is known to within, and how:
+  ///  - "dense": every eigenvalue by the QR algorithm, exact to rounding (error_bound 0);
+  ///  - "bracket" (ring_fourier): rho(T) lies in [radius - error_bound, radius + error_bound];
+  ///  - "residual" (arnoldi): the Ritz value settled and residual <= tol |theta|; error_bound is
+  ///  the
+  ///    residual, a bound on the distance to the spectrum only for normal operators, and Arnoldi
+  ///    can settle on a sub-dominant eigenvalue of a clustered spectrum.
+  std::string bound = "dense";
+  double error_bound = 0.0;
+  /// False when Arnoldi stopped at its iteration cap without meeting its tolerance: the radius is
+  /// then an estimate, and a margin that depends on it is unproven.
   bool converged = true;
 };
 
@@ -189,6 +209,11 @@ struct MeanSquareScan {
   std::vector<MeanSquareRadius> per_tau;  ///< index = tau_m; entries below MinScanTau unavailable
   int margin = -1;  ///< largest tau_m with rho(T) < 1 before the first rho >= 1
   bool cap_hit = false;
+  /// True iff every radius the margin rests on (tau_m = first .. margin + 1, or .. the cap)
+  /// converged and is farther from 1 than its error bound. Otherwise the margin is unproven and
+  /// `unproven_tau` lists the tau_m whose verdict (rho < 1 or not) is not established.
+  bool margin_proven = true;
+  std::vector<int> unproven_tau;
 };
 
 /// rho(T) for tau_m = MinScanTau, ..., until the first rho >= 1 or options.tau_cap.
