@@ -128,8 +128,8 @@ void BM_Analysis_RingConstantDelayMargin(benchmark::State& state) {
   options.use_structure = state.range(2) == 0;
   int margin = 0;
   for (auto _ : state) {
-    margin = CalcConstantDelayMargin(topology, PaperSpec().gains, PaperSpec().sigma_s,
-                                     delay_class, options)
+    margin = CalcConstantDelayMargin(topology, PaperSpec().gains, PaperSpec().sigma_s, delay_class,
+                                     options)
                  .margin;
     benchmark::DoNotOptimize(margin);
   }

@@ -179,7 +179,7 @@ struct MeanSquareRadius {
   /// Dimension of the eigenproblem solved (ring_fourier: Fourier modes x (tau_m + 2)^2, the
   /// block-diagonal mean part; the secular matrix is 2 x 2).
   long long dimension = 0;
-  double residual = 0.0;       ///< Arnoldi only: ||A x - theta x|| of the unit Ritz vector
+  double residual = 0.0;  ///< Arnoldi only: ||A x - theta x|| of the unit Ritz vector
   /// What `radius` is known to within, and how:
   ///  - "dense": every eigenvalue by the QR algorithm, exact to rounding (error_bound 0);
   ///  - "bracket" (ring_fourier): rho(T) lies in [radius - error_bound, radius + error_bound];
