@@ -11,6 +11,9 @@
 #   REPS           repetitions (default 3); the table shows medians
 #   GENERAL_MAX_N  run the --general-path peer only up to this N (default 64: at N = 64 it takes
 #                  about 100 s, at N = 256 far longer)
+#   RING256_TAU_CAP  --tau-cap for the 256-ring (default 1): the constant-delay search there still
+#                  takes dense eigenvalues of 256 (tau + 2)-dimensional companions (random samples),
+#                  minutes per step of tau from tau = 3; the mean-square scan runs to 12 as always
 #   PIN_CPU        if set, runs under `taskset -c $PIN_CPU`
 set -euo pipefail
 
@@ -19,6 +22,7 @@ root="$(cd "$here/.." && pwd)"
 analyze="${1:-${SKEIN_ANALYZE:-$root/build/skein-analyze}}"
 reps="${REPS:-3}"
 general_max_n="${GENERAL_MAX_N:-64}"
+ring256_tau_cap="${RING256_TAU_CAP:-1}"
 pin=()
 if [[ -n "${PIN_CPU:-}" ]]; then pin=(taskset -c "$PIN_CPU"); fi
 if [[ ! -x "$analyze" ]]; then
@@ -29,7 +33,7 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
 echo "load: $(uptime)"
-printf '%-22s %-8s %8s %8s  %s\n' config path wall_s cpu_s "details"
+printf '%-22s %-8s %8s %8s  %s\n' config path wall_s cpu_s "details (cd = constant-delay part)"
 declare -A wall_of
 for cfg in paper_switching:4 scale_ring_64:64 scale_ring_256:256; do
   name="${cfg%%:*}"
@@ -39,6 +43,7 @@ for cfg in paper_switching:4 scale_ring_64:64 scale_ring_256:256; do
   for path in "${paths[@]}"; do
     flags=(--skip-monte-carlo --json)
     if [[ "$path" == general ]]; then flags+=(--general-path); fi
+    if (( n == 256 )); then flags+=(--tau-cap "$ring256_tau_cap"); fi
     walls=()
     for ((r = 0; r < reps; ++r)); do
       /usr/bin/time -f '%e %U %S' -o "$tmp/time" "${pin[@]}" "$analyze" \
@@ -52,8 +57,10 @@ j = json.load(open(sys.argv[1]))
 t = j["timings_s"]
 c = j["constant_delay_margin"]
 r = [x for x in j["mean_square_radius"] if x is not None]
+m = {k: (">=" if c["details"][k]["cap_hit"] else "") + str(c[k])
+     for k in ("internal", "channel", "both")}
 print(f"cd {t['constant_delay_margin']:.2f}s ms {t['mean_square']:.2f}s | "
-      f"margins int/ch/both {c['internal']}/{c['channel']}/{c['both']} "
+      f"margins int/ch/both {m['internal']}/{m['channel']}/{m['both']} "
       f"ms {j['mean_square_margin']} proven={j['mean_square_margin_proven']} "
       f"rho0..2 {' '.join(f'{x:.6f}' for x in r[:3])}")
 PY
