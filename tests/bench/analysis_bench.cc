@@ -13,7 +13,7 @@
 // DoNotOptimize takes addresses: with GCC 12 -O2, Debian's Google Benchmark 1.7.1 DoNotOptimize on
 // a double lvalue (its "+m,r" asm constraint) left garbage in that double.
 //
-// Run them alone with --benchmark_filter=Analysis (about 6 s). The labels and counters give the
+// Run them alone with --benchmark_filter=Analysis (about 20 s). The labels and counters give the
 // results (margins, rho), so a faster run that computes something else shows.
 
 #include <benchmark/benchmark.h>

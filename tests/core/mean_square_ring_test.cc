@@ -65,6 +65,22 @@ TEST(MeanSquareRingTest, MatchesGeneralDensePathOnSmallRings) {
   }
 }
 
+TEST(MeanSquareRingTest, PaperScanMatchesGeneralDensePathToTheCap) {
+  // The paper's 4-ring, p = 0.7: every tau_m of skein-analyze's scan (0..12), ring_fourier against
+  // the dense reduced operator, and the same margin (the first rho >= 1 is at tau_m = 12).
+  const SwarmSpec base = testing::PaperSpec(0.7);
+  const Topology ring(base.num_agents, base.edges);
+  for (int tau = 0; tau <= 12; ++tau) {
+    const SwarmSpec s = MakeDelayScanSpec(base, tau, ScanDelayLaws::kAllUniform);
+    const MeanSquareRadius fast = CalcMeanSquareRadius(s, ring);
+    ASSERT_EQ(fast.method, "ring_fourier");
+    EXPECT_NEAR(fast.radius, General(s, ring).radius, 1e-10) << tau;
+  }
+  MeanSquareOptions general;
+  general.use_structure = false;
+  EXPECT_EQ(ScanMeanSquare(base, ring).margin, ScanMeanSquare(base, ring, general).margin);
+}
+
 TEST(MeanSquareRingTest, MatchesGeneralPathWithKeptFixedDelays) {
   // Fixed internal delay 1, uniform channels (kKeepFixed): the laws differ between the two kinds.
   SwarmSpec base = RingSpec(5, 0.6, {0.08, 0.13});

@@ -264,6 +264,49 @@ TEST_F(AnalyzeReportTest, TextReportNamesEveryPart) {
   }
 }
 
+TEST_F(AnalyzeReportTest, UnconvergedArnoldiMakesTheMarginUnproven) {
+  // Forced not to converge: the general path, Arnoldi from dimension 1, a 2-vector Krylov space.
+  AnalyzeOptions o;
+  o.config_path = kPaperConfig;
+  o.skip_monte_carlo = true;
+  o.tau_cap = 0;
+  o.mean_square_cap = 2;
+  o.general_path = true;
+  o.dense_limit = 0;
+  o.arnoldi_max_krylov = 2;
+  o.json = true;
+  const json j = AnalyzeAsScript(o);
+  EXPECT_EQ(j["mean_square_margin_proven"], false);
+  EXPECT_EQ(j["mean_square"]["margin_proven"], false);
+  EXPECT_FALSE(j["mean_square"]["unproven_tau"].empty());
+  bool any_unconverged = false;
+  for (const json& t : j["mean_square"]["per_tau"]) {
+    EXPECT_EQ(t["method"], "arnoldi");
+    EXPECT_EQ(t["bound"], "residual");
+    any_unconverged = any_unconverged || !t["converged"].get<bool>();
+  }
+  EXPECT_TRUE(any_unconverged);
+  std::ostringstream out;
+  PrintText(BuildReport(o), out);
+  EXPECT_NE(out.str().find("UNPROVEN (not established at tau_m ="), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("NOT converged"), std::string::npos) << out.str();
+  // The default (ring Fourier) path on the same scenario: a proven margin and brackets.
+  AnalyzeOptions d;
+  d.config_path = kPaperConfig;
+  d.skip_monte_carlo = true;
+  d.tau_cap = 0;
+  d.mean_square_cap = 2;
+  d.json = true;
+  const json k = AnalyzeAsScript(d);
+  EXPECT_EQ(k["mean_square_margin_proven"], true);
+  EXPECT_TRUE(k["mean_square"]["unproven_tau"].empty());
+  for (const json& t : k["mean_square"]["per_tau"]) {
+    EXPECT_EQ(t["method"], "ring_fourier");
+    EXPECT_EQ(t["bound"], "bracket");
+    EXPECT_LT(t["error_bound"].get<double>(), 1e-11);
+  }
+}
+
 std::vector<std::string> Words(const std::string& text) {
   std::istringstream in(text);
   return {std::istream_iterator<std::string>(in), std::istream_iterator<std::string>()};
@@ -305,8 +348,10 @@ TEST_F(AnalyzeOptionsTest, Values) {
   Parse(
       Words("--config a.yaml --json --lyapunov-runs 8 --lyapunov-steps 2000 --algorithm1-runs 0 "
             "--tau-cap 0 --mean-square-cap 0 --exhaustive-budget 2e6 --dense-limit 0 "
-            "--keep-fixed-delays --seed 7 --skip-monte-carlo"));
-  EXPECT_TRUE(o.json && o.keep_fixed_delays && o.skip_monte_carlo);
+            "--keep-fixed-delays --seed 7 --skip-monte-carlo --general-path "
+            "--arnoldi-max-krylov 5"));
+  EXPECT_TRUE(o.json && o.keep_fixed_delays && o.skip_monte_carlo && o.general_path);
+  EXPECT_EQ(o.arnoldi_max_krylov, 5);
   EXPECT_EQ(o.lyapunov_runs, 8);
   EXPECT_EQ(o.lyapunov_steps, 2000);
   EXPECT_EQ(o.algorithm1_runs, 0);
