@@ -561,6 +561,22 @@ TEST(TopologyInScenario, ShippedScaleScenarios) {
   for (int d : Degrees(regular)) EXPECT_EQ(d, 6);
 }
 
+TEST(TopologyInScenario, ShippedAnalyzeBenchmarkRings) {
+  // config/scale_ring_{64,256}.yaml: paper_switching.yaml on a longer ring.
+  const SwarmSpec paper = LoadShipped("paper_switching.yaml");
+  for (const int n : {64, 256}) {
+    const SwarmSpec ring = LoadShipped("scale_ring_" + std::to_string(n) + ".yaml");
+    EXPECT_EQ(ring.num_agents, n);
+    ASSERT_EQ(ring.edges.size(), static_cast<std::size_t>(n));
+    for (int d : Degrees(ring)) EXPECT_EQ(d, 2);
+    EXPECT_EQ(ring.gains.k1, paper.gains.k1);
+    EXPECT_EQ(ring.gains.k2, paper.gains.k2);
+    EXPECT_EQ(ring.sigma_s, paper.sigma_s);
+    EXPECT_EQ(ring.link.p, paper.link.p);
+    EXPECT_EQ(ring.tau_m(), 0);
+  }
+}
+
 TEST(TopologyInScenario, EdgesAndTopologyBothRefused) {
   ExpectError(WithRing("topology: {kind: ring}\n"),
               R"(^scenario\.yaml:4:11: topology: give either 'edges' or 'topology', not both$)");
