@@ -295,6 +295,8 @@ void PrintText(const Report& r, std::ostream& out) {
   out << "  mean-square margin: " << (r.mean_square.cap_hit ? ">= " : "") << r.mean_square.margin;
   if (r.mean_square.margin_proven) {
     out << " (proven: every radius it rests on converged)\n";
+  } else if (r.mean_square.unproven_tau.empty()) {
+    out << " UNPROVEN (no radius available)\n";
   } else {
     out << " UNPROVEN (not established at tau_m =";
     for (const int t : r.mean_square.unproven_tau) out << " " << t;

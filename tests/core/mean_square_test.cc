@@ -219,6 +219,7 @@ TEST(MeanSquareTest, DegenerateGilbertElliottEqualsBernoulli) {
   small.gilbert_elliott_max_edges = 2;
   EXPECT_FALSE(CalcMeanSquareRadius(spec, ring, small).available);
   EXPECT_EQ(ScanMeanSquare(spec, ring, small).link_method, "not_available");
+  EXPECT_FALSE(ScanMeanSquare(spec, ring, small).margin_proven);  // no radius, no proof
 }
 
 TEST(MeanSquareTest, ApplyErrorSystemMatchesMatrix) {

@@ -584,6 +584,8 @@ MeanSquareRadius CalcMeanSquareRadius(const SwarmSpec& spec, const Topology& top
       result.available = false;
       result.radius = std::numeric_limits<double>::quiet_NaN();
       result.method = "not_available";
+      result.bound = "none";
+      result.converged = false;
       result.tau_m = tau_m;
       return result;
     }
@@ -642,6 +644,7 @@ MeanSquareScan ScanMeanSquare(const SwarmSpec& spec, const Topology& topology,
   const bool ge = spec.link.kind == LinkModelSpec::Kind::kGilbertElliott;
   if (ge && topology.num_edges() > options.gilbert_elliott_max_edges) {
     scan.link_method = "not_available";
+    scan.margin_proven = false;
     return scan;
   }
   scan.link_method = ge ? "gilbert_elliott_markov_jump" : "bernoulli";
@@ -653,6 +656,7 @@ MeanSquareScan ScanMeanSquare(const SwarmSpec& spec, const Topology& topology,
       r.available = false;
       r.radius = std::numeric_limits<double>::quiet_NaN();
       r.method = "below_fixed_delays";
+      r.bound = "none";
       scan.per_tau.push_back(r);
       continue;
     }

@@ -187,7 +187,7 @@ struct MeanSquareRadius {
   ///  the
   ///    residual, a bound on the distance to the spectrum only for normal operators, and Arnoldi
   ///    can settle on a sub-dominant eigenvalue of a clustered spectrum.
-  std::string bound = "dense";
+  std::string bound = "dense";  ///< "none" for an unavailable radius
   double error_bound = 0.0;
   /// False when Arnoldi stopped at its iteration cap without meeting its tolerance: the radius is
   /// then an estimate, and a margin that depends on it is unproven.
