@@ -173,7 +173,7 @@ class Evaluator {
   const std::vector<double>* RegularModes() const {
     if (!modes_checked_) {
       modes_checked_ = true;
-      bool regular = n_ >= 1 && n_ <= 2048;
+      bool regular = n_ >= 1 && n_ <= 1024;
       for (int i = 0; i < n_ && regular; ++i) regular = topology_.degree(i) == topology_.degree(0);
       if (regular) {
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(topology_.CalcAdjacency(),
