@@ -62,6 +62,7 @@ add_library(skein_core
   common/src/core/agent_controller.cc
   common/src/core/link_relay.cc
   common/src/core/gain_gate.cc
+  common/src/core/worker_pool.cc
 )
 target_include_directories(skein_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/common/include>
   $<INSTALL_INTERFACE:include>)

@@ -36,13 +36,4 @@ CirclePhase Formation::PhaseAt(std::int64_t step) const {
   return {std::sin(wt), std::cos(wt)};
 }
 
-Vec3 Formation::Position(int i, const CirclePhase& ph) const {
-  if (static_) return fixed_[i];
-  const double sin_phi = fixed_[i][0];
-  const double cos_phi = fixed_[i][1];
-  // R sin(wt + phi), R cos(wt + phi)
-  return {radius_m_ * (ph.sin_wt * cos_phi + ph.cos_wt * sin_phi),
-          radius_m_ * (ph.cos_wt * cos_phi - ph.sin_wt * sin_phi), 0.0};
-}
-
 }  // namespace skein::core

@@ -1,5 +1,6 @@
 #include "skein/core/link_model.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace skein::core {
@@ -9,6 +10,20 @@ LinkModel::LinkModel(const LinkModelSpec& spec, const Topology& topology, std::u
   for (const Edge& e : topology.edges()) entity_.push_back(LinkEntity(e.i, e.j));
   for (const std::uint64_t ent : entity_) {
     survival_hash_.push_back(EntityHash(DrawStream::kLinkSurvival, ent));
+  }
+}
+
+void LinkModel::StepBernoulliRange(StepKey key, int begin, int end, std::uint8_t* alive) const {
+  // ToUnit(d) < p  <=>  (d >> 11) < ceil(p 2^53): ToUnit is exact ((d >> 11) < 2^53 scaled by a
+  // power of two), so the integer compare gives the same bits without an int -> double conversion.
+  // p < 0 or NaN: ToUnit(d) < p is never true; p >= 1: always (ToUnit(d) < 1).
+  const double p = spec_.p;
+  const std::uint64_t threshold = !(p >= 0.0) ? 0
+                                  : p >= 1.0  ? (std::uint64_t{1} << 53)
+                                              : static_cast<std::uint64_t>(std::ceil(p * 0x1.0p53));
+  const std::uint64_t* hash = survival_hash_.data();
+  for (int e = begin; e < end; ++e) {
+    alive[e] = (DrawHashed(key, hash[e]) >> 11) < threshold;
   }
 }
 
@@ -23,15 +38,7 @@ void LinkModel::Step(std::int64_t step, std::vector<std::uint8_t>* alive) {
   const StepKey key = MakeStepKey(seed_, step);
   alive->resize(entity_.size());
   if (spec_.kind == LinkModelSpec::Kind::kBernoulli) {
-    // Locals: a uint8_t store may alias anything, so spec_.p and the vectors' data pointers would
-    // otherwise be reloaded for every link.
-    const double p = spec_.p;
-    const std::uint64_t* hash = survival_hash_.data();
-    std::uint8_t* out = alive->data();
-    const std::size_t num_links = entity_.size();
-    for (std::size_t e = 0; e < num_links; ++e) {
-      out[e] = ToUnit(DrawHashed(key, hash[e])) < p;
-    }
+    StepBernoulliRange(key, 0, static_cast<int>(entity_.size()), alive->data());
     return;
   }
   if (step != next_step_) {

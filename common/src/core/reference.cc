@@ -38,16 +38,15 @@ Reference ReferenceModel::At(int i, std::int64_t step) const {
 
 void ReferenceModel::FillAll(std::int64_t step, std::vector<Reference>* out) const {
   out->resize(num_agents_);
-  const CirclePhase now = formation_.PhaseAt(step);
-  const CirclePhase other = formation_.PhaseAt(printed_ ? step - 1 : step + 1);
-  for (int i = 0; i < num_agents_; ++i) {
-    (*out)[i] = Combine(i, step, formation_.Position(i, now), formation_.Position(i, other));
-  }
+  FillRange(step, 0, num_agents_, out->data());
 }
 
-Vec3 ReferenceModel::Feedforward(const Reference& now, const Reference& next) const {
-  return {(next.vel[0] - now.vel[0]) / sigma_s_, (next.vel[1] - now.vel[1]) / sigma_s_,
-          (next.vel[2] - now.vel[2]) / sigma_s_};
+void ReferenceModel::FillRange(std::int64_t step, int begin, int end, Reference* out) const {
+  const CirclePhase now = formation_.PhaseAt(step);
+  const CirclePhase other = formation_.PhaseAt(printed_ ? step - 1 : step + 1);
+  for (int i = begin; i < end; ++i) {
+    out[i] = Combine(i, step, formation_.Position(i, now), formation_.Position(i, other));
+  }
 }
 
 }  // namespace skein::core

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "skein/core/random.h"
+#include "skein/core/worker_pool.h"
 
 namespace skein::core {
 
@@ -30,122 +31,320 @@ std::vector<AgentState> MakeInitialStates(const SwarmSpec& spec) {
   return out;
 }
 
-Simulator::Simulator(const SwarmSpec& spec)
+namespace detail {
+
+// The state shared by all replicas (spec, topology, adjacency tables, references) and, per
+// replica, its network draws, state history and error terms.
+class SimulatorEngine {
+ public:
+  SimulatorEngine(const SwarmSpec& spec, const std::vector<std::uint64_t>& seeds,
+                  const SimulatorOptions& options);
+
+  const Topology& topology() const { return topology_; }
+  std::int64_t step() const { return step_; }
+  int replicas() const { return static_cast<int>(replicas_.size()); }
+  const std::vector<AgentState>& states(int r) const {
+    return replicas_[r].ring[StateHistory::SlotIndex(step_, tau_m_)];
+  }
+  const std::vector<Reference>& refs() const { return RefsAt(step_); }
+  std::span<const StepView> Step();
+
+ private:
+  struct Replica {
+    Replica(const SwarmSpec& spec, const Topology& topology, std::uint64_t seed)
+        : network(spec, topology, seed) {}
+    NetworkProcess network;
+    // xi(s) for s in [t - tau_m - 1, t + 1]: ring[SlotIndex(s)] holds every agent of one step.
+    std::vector<std::vector<AgentState>> ring;
+    std::vector<std::int64_t> ring_step;
+    // Error terms: with compensation s(xi(s), r(s)) per ring slot; without, s(xi(t - l), r(t))
+    // for l = 0..tau_m (remade each step). Empty if the step computes them per neighbour.
+    std::vector<std::vector<Vec3>> err;
+    std::vector<Vec3> inputs;
+    NetworkRealization realization;
+  };
+
+  const std::vector<Reference>& RefsAt(std::int64_t step) const {
+    const auto n = static_cast<std::int64_t>(ref_ring_.size());
+    return ref_ring_[static_cast<std::size_t>((step % n + n) % n)];
+  }
+  std::vector<Reference>& RefSlot(std::int64_t step) {
+    return const_cast<std::vector<Reference>&>(RefsAt(step));
+  }
+  std::size_t Slot(std::int64_t step) const { return StateHistory::SlotIndex(step, tau_m_); }
+  int PartBegin(int part) const {
+    return static_cast<int>(static_cast<std::int64_t>(topology_.num_agents()) * part / parts_);
+  }
+  void DrawAndPrepare(Replica& rep, int part);
+  template <bool kShared>
+  void Update(Replica& rep, int part);
+  void RunTask(int task, int phase);
+
+  SwarmSpec spec_;
+  Topology topology_;
+  ReferenceModel reference_;
+  int tau_m_;
+  bool compensated_;
+  bool shared_terms_;  // error terms computed once per (agent, delay), else per neighbour
+  std::int64_t step_ = 0;
+  std::vector<std::vector<Reference>> ref_ring_;  // r(s) for s in [t - tau_m - 1, t + 1]
+  std::vector<int> adj_channel_;  // channel id j -> i per adjacency entry of i, in adjacency order
+  std::vector<Replica> replicas_;
+  std::vector<StepView> views_;
+  int parts_ = 1;  // agent parts per replica
+  std::unique_ptr<WorkerPool> pool_;
+};
+
+SimulatorEngine::SimulatorEngine(const SwarmSpec& spec, const std::vector<std::uint64_t>& seeds,
+                                 const SimulatorOptions& options)
     : spec_(spec),
       topology_(spec.num_agents, spec.edges),
-      network_(spec_, topology_),
       reference_(spec_),
       tau_m_(spec.tau_m()),
-      states_(MakeInitialStates(spec)),
-      next_states_(states_.size()),
-      ring_((static_cast<std::size_t>(spec.tau_m()) + 2) * spec.num_agents),
-      ring_step_(static_cast<std::size_t>(spec.tau_m()) + 2),
-      ref_ring_(static_cast<std::size_t>(spec.tau_m()) + 3),
-      inputs_(spec.num_agents) {
-  // The channel j -> i of every adjacency entry (i, k), in adjacency order.
+      compensated_(spec.delay_compensated),
+      ref_ring_(static_cast<std::size_t>(spec.tau_m()) + 3) {
+  const int n = topology_.num_agents();
   adj_channel_.reserve(2 * static_cast<std::size_t>(topology_.num_edges()));
-  for (int i = 0; i < topology_.num_agents(); ++i) {
+  for (int i = 0; i < n; ++i) {
     const int* nb = topology_.neighbours_begin(i);
     const int* ne = topology_.neighbour_edges_begin(i);
     for (int k = 0; k < topology_.degree(i); ++k) {
       adj_channel_.push_back(Topology::ChannelId(ne[k], nb[k], i));
     }
   }
-  const std::size_t slots = ring_step_.size();
-  for (std::size_t k = 0; k < slots; ++k) {
-    const std::int64_t s = -static_cast<std::int64_t>(k);  // steps 0, -1, ..., -(tau_m + 1)
-    const std::size_t slot = StateHistory::SlotIndex(s, tau_m_);
-    ring_step_[slot] = s;
-    std::copy(states_.begin(), states_.end(), ring_.begin() + slot * spec.num_agents);
-  }
   for (std::int64_t s = -tau_m_; s <= 1; ++s) reference_.FillAll(s, &RefSlot(s));
-  view_.topology = &topology_;
-  view_.network = &realization_;
+  for (std::vector<Reference>& slot : ref_ring_) slot.resize(n);
+  // Shared terms cost tau_m + 1 error terms per agent and step without compensation (one with),
+  // per-neighbour terms 1 + degree: take the cheaper.
+  const double mean_degree = n > 0 ? 2.0 * topology_.num_edges() / n : 0.0;
+  shared_terms_ = compensated_ || tau_m_ + 1 <= mean_degree + 1.0;
+
+  const std::size_t slots = static_cast<std::size_t>(tau_m_) + 2;
+  replicas_.reserve(seeds.size());
+  for (const std::uint64_t seed : seeds) {
+    SwarmSpec rs = spec_;
+    rs.seed = seed;
+    Replica& rep = replicas_.emplace_back(rs, topology_, seed);
+    const std::vector<AgentState> initial = MakeInitialStates(rs);
+    rep.ring.assign(slots, initial);
+    rep.ring_step.resize(slots);
+    for (std::size_t k = 0; k < slots; ++k) {
+      const std::int64_t s = -static_cast<std::int64_t>(k);  // steps 0, -1, ..., -(tau_m + 1)
+      rep.ring_step[Slot(s)] = s;
+    }
+    if (shared_terms_) {
+      rep.err.assign(compensated_ ? slots : slots - 1, std::vector<Vec3>(n));
+    }
+    if (compensated_) {
+      // s(xi(s), r(s)) for the steps a delay can reach (s >= -tau_m).
+      for (std::int64_t s = -tau_m_; s <= 0; ++s) {
+        const std::vector<Reference>& r = RefsAt(s);
+        for (int i = 0; i < n; ++i) {
+          rep.err[Slot(s)][i] = CalcErrorTerm(spec_.gains, rep.ring[Slot(s)][i], r[i]);
+        }
+      }
+    }
+    rep.inputs.resize(n);
+  }
+  views_.resize(replicas_.size());
+  for (std::size_t r = 0; r < replicas_.size(); ++r) {
+    views_[r].topology = &topology_;
+    views_[r].network = &replicas_[r].realization;
+  }
+  const int threads = ResolveThreads(options.threads);
+  const int max_parts = std::max(1, n / SimulatorOptions::kMinAgentsPerPart);
+  parts_ = replicas() >= threads ? 1 : std::min(threads, max_parts);
+  const int tasks = replicas() * parts_;
+  if (std::min(threads, tasks) > 1) pool_ = std::make_unique<WorkerPool>(std::min(threads, tasks));
 }
 
-std::vector<Reference>& Simulator::RefSlot(std::int64_t step) {
-  const auto n = static_cast<std::int64_t>(ref_ring_.size());
-  return ref_ring_[static_cast<std::size_t>((step % n + n) % n)];
-}
-
-const std::vector<Reference>& Simulator::RefsAt(std::int64_t step) const {
-  return const_cast<Simulator*>(this)->RefSlot(step);
-}
-
-const StepView& Simulator::Step() {
+// Phase 1 of a step for agents [PartBegin(part), PartBegin(part + 1)): their part of the network
+// draws and, without compensation, their error terms s(xi_j(t - l), r_j(t)).
+void SimulatorEngine::DrawAndPrepare(Replica& rep, int part) {
+  rep.network.DrawPart(part, parts_, &rep.realization);
+  if (!shared_terms_ || compensated_) return;
   const std::int64_t t = step_;
-  network_.Draw(t, &realization_);
-  const std::vector<Reference>& r_now = RefsAt(t);
-  const std::vector<Reference>& r_next = RefsAt(t + 1);
-  const bool compensated = spec_.delay_compensated;
-  const int n = topology_.num_agents();
-  // Every history has tau_m + 2 slots, so the slot of step t is the same for all agents.
-  const std::size_t slot_t = StateHistory::SlotIndex(t, tau_m_);
-  // Plain pointers for the hot loop: the stores into the samples below may otherwise make the
-  // compiler reload every vector's data pointer.
-  const std::uint8_t* alive = realization_.link_alive.data();
-  const int* internal_delay = realization_.internal_delay.data();
-  const int* channel_delay = realization_.channel_delay.data();
-  const Reference* ref_now = r_now.data();
-  const Reference* ref_next = r_next.data();
-  const AgentState* xi = states_.data();
-  AgentState* xi_next = next_states_.data();
-  Vec3* inputs = inputs_.data();
+  const Reference* ref_now = RefsAt(t).data();
+  const Gains gains = spec_.gains;
+  const int i0 = PartBegin(part), i1 = PartBegin(part + 1);
+  for (int l = 0; l <= tau_m_; ++l) {
+    const std::size_t slot = Slot(t - l);
+    Vec3* out = rep.err[l].data();
+    if (rep.ring_step[slot] != t - l) {  // not held (never, with the constant initial function)
+      for (int j = i0; j < i1; ++j) out[j] = CalcErrorTerm(gains, AgentState{}, ref_now[j]);
+      continue;
+    }
+    const AgentState* xi = rep.ring[slot].data();
+    for (int j = i0; j < i1; ++j) out[j] = CalcErrorTerm(gains, xi[j], ref_now[j]);
+  }
+}
+
+// Phase 2 for agents [PartBegin(part), PartBegin(part + 1)): u(t) from the drawn network (Eq. 12)
+// and xi(t + 1) (Eq. 1); replica 0 also fills its agents' r(t + 2), which no replica reads during
+// this step. kShared: error terms from rep.err, else made here per sample.
+template <bool kShared>
+void SimulatorEngine::Update(Replica& rep, int part) {
+  const std::int64_t t = step_;
+  const int i0 = PartBegin(part), i1 = PartBegin(part + 1);
+  const std::size_t slots = rep.ring.size();
+  const bool compensated = compensated_;
   const Gains gains = spec_.gains;
   const double sigma_s = spec_.sigma_s;
-  const std::size_t slots = ring_step_.size();
-  const std::size_t nn = static_cast<std::size_t>(n);
-  const AgentState* ring = ring_.data();
-  const std::int64_t* ring_step = ring_step_.data();
+  const std::uint8_t* alive = rep.realization.link_alive.data();
+  const int* internal_delay = rep.realization.internal_delay.data();
+  const int* channel_delay = rep.realization.channel_delay.data();
+  const Reference* ref_now = RefsAt(t).data();
+  const Reference* ref_next = RefsAt(t + 1).data();
+  const int* adj = topology_.neighbours_begin(0);
+  const int* adj_edge = topology_.neighbour_edges_begin(0);
   const int* adj_channel = adj_channel_.data();
-  // Where xi_j(t - delay) lives in the ring, or nullptr if that step is not held (the link is then
-  // treated as down, as in the agents' StateHistory).
-  const auto sample = [&](int delay, int j) -> const AgentState* {
-    if (delay < 0 || delay > tau_m_) return nullptr;
-    const std::size_t back = slot_t + slots - static_cast<std::size_t>(delay);
-    const std::size_t slot = back >= slots ? back - slots : back;
-    if (ring_step[slot] != t - delay) return nullptr;
-    return ring + slot * nn + static_cast<std::size_t>(j);
+  // Per delay l = 0..tau_m: is xi(t - l) held, and where its states and error terms are.
+  constexpr int kMaxInline = 16;
+  std::vector<const AgentState*> heap_xi;
+  std::vector<const Vec3*> heap_err;
+  std::vector<std::uint8_t> heap_valid;
+  const AgentState* inline_xi[kMaxInline];
+  const Vec3* inline_err[kMaxInline];
+  std::uint8_t inline_valid[kMaxInline];
+  const AgentState** xi_at = inline_xi;
+  const Vec3** err_at = inline_err;
+  std::uint8_t* valid = inline_valid;
+  if (tau_m_ + 1 > kMaxInline) {
+    heap_xi.resize(tau_m_ + 1);
+    heap_err.resize(tau_m_ + 1);
+    heap_valid.resize(tau_m_ + 1);
+    xi_at = heap_xi.data();
+    err_at = heap_err.data();
+    valid = heap_valid.data();
+  }
+  for (int l = 0; l <= tau_m_; ++l) {
+    const std::size_t slot = Slot(t - l);
+    valid[l] = rep.ring_step[slot] == t - l;
+    xi_at[l] = rep.ring[slot].data();
+    err_at[l] = kShared ? rep.err[compensated ? slot : static_cast<std::size_t>(l)].data()
+                        : nullptr;
+  }
+  const auto tau_max = static_cast<unsigned>(tau_m_);
+  const AgentState* xi = rep.ring[Slot(t)].data();
+  AgentState* xi_next = rep.ring[Slot(t + 1)].data();
+  Vec3* err_next = kShared && compensated ? rep.err[Slot(t + 1)].data() : nullptr;
+  Vec3* inputs = rep.inputs.data();
+  (void)slots;
+  // The error term of sample xi_j(t - l): shared, or made here against r_j(t - l) or r_j(t).
+  const auto term = [&](int l, int j) -> Vec3 {
+    if constexpr (kShared) {
+      return err_at[l][j];
+    } else {
+      const Reference& r = compensated ? RefsAt(t - l)[j] : ref_now[j];
+      return CalcErrorTerm(gains, xi_at[l][j], r);
+    }
   };
-  for (int i = 0; i < n; ++i) {
+  for (int i = i0; i < i1; ++i) {
     const int tau_ii = internal_delay[i];
-    const AgentState* self = sample(tau_ii, i);
-    const Vec3 s_i = CalcErrorTerm(gains, self != nullptr ? *self : AgentState{},
-                                   compensated ? RefsAt(t - tau_ii)[i] : ref_now[i]);
-    const Vec3 ff = reference_.Feedforward(ref_now[i], ref_next[i]);
-    Vec3 u = StartControlInput(s_i, ff);
-    const int* nb = topology_.neighbours_begin(i);
-    const int* ne = topology_.neighbour_edges_begin(i);
-    const int* ch = adj_channel + topology_.adjacency_offset(i);
-    const int degree = topology_.degree(i);
-    for (int k = 0; k < degree; ++k) {
-      const int j = nb[k];
-      const int tau_ji = channel_delay[ch[k]];
-      const AgentState* x = sample(tau_ji, j);
-      const bool w_ij = x != nullptr && alive[ne[k]] != 0;
-      const Reference& r_j = compensated ? RefsAt(t - tau_ji)[j] : ref_now[j];
-      // A missing sample still goes through the arithmetic (on a zero state) and is then
-      // discarded by the select in AddConsensusTerm, so the loop has no data-dependent branch.
-      AddConsensusTerm(s_i, CalcErrorTerm(gains, x != nullptr ? *x : AgentState{}, r_j), w_ij, &u);
+    const bool self_held = static_cast<unsigned>(tau_ii) <= tau_max && valid[tau_ii] != 0;
+    // A sample that is not held counts as the zero state (as the agents' StateHistory does).
+    const Vec3 s_i =
+        self_held ? term(tau_ii, i)
+                  : CalcErrorTerm(gains, AgentState{}, compensated ? RefsAt(t - tau_ii)[i]
+                                                                   : ref_now[i]);
+    Vec3 u = StartControlInput(s_i, reference_.Feedforward(ref_now[i], ref_next[i]));
+    const int k0 = topology_.adjacency_offset(i), k1 = topology_.adjacency_offset(i + 1);
+    for (int k = k0; k < k1; ++k) {
+      const int j = adj[k];
+      const int tau_ji = channel_delay[adj_channel[k]];
+      const bool held = static_cast<unsigned>(tau_ji) <= tau_max && valid[tau_ji] != 0;
+      const bool w_ij = held && alive[adj_edge[k]] != 0;
+      // A sample that is not held is discarded by the select in AddConsensusTerm.
+      AddConsensusTerm(s_i, term(held ? tau_ji : 0, j), w_ij, &u);
     }
     inputs[i] = u;
     xi_next[i] = StepModel(xi[i], u, sigma_s);
+    if constexpr (kShared) {
+      if (compensated) err_next[i] = CalcErrorTerm(gains, xi_next[i], ref_next[i]);
+    }
   }
-  std::swap(states_, next_states_);  // states_ = xi(t+1); next_states_ keeps xi(t) for the view
-  view_.step = t;
-  view_.states = next_states_;
-  view_.refs = r_now;
-  view_.inputs = inputs_;
-  {
-    const std::size_t slot = StateHistory::SlotIndex(t + 1, tau_m_);
-    ring_step_[slot] = t + 1;
-    std::copy(states_.begin(), states_.end(), ring_.begin() + slot * nn);
+}
+
+void SimulatorEngine::RunTask(int task, int phase) {
+  const int r = task / parts_, part = task % parts_;
+  Replica& rep = replicas_[r];
+  if (phase <= 1) {
+    if (parts_ == 1) rep.network.BeginDraw(step_, &rep.realization);
+    DrawAndPrepare(rep, part);
+  }
+  if (phase == 0 || phase == 2) {
+    if (shared_terms_) {
+      Update<true>(rep, part);
+    } else {
+      Update<false>(rep, part);
+    }
+    if (r == 0) reference_.FillRange(step_ + 2, PartBegin(part), PartBegin(part + 1),
+                                     RefSlot(step_ + 2).data());
+  }
+}
+
+std::span<const StepView> SimulatorEngine::Step() {
+  const std::int64_t t = step_;
+  const int tasks = replicas() * parts_;
+  // parts_ == 1: each task steps a whole replica (phase 0). Otherwise the draws of every part
+  // (phase 1) must be complete before any part's update (phase 2) reads them.
+  if (parts_ > 1) {
+    for (Replica& rep : replicas_) rep.network.BeginDraw(t, &rep.realization);
+  }
+  const auto run_phase = [&](int phase) {
+    if (!pool_) {
+      for (int task = 0; task < tasks; ++task) RunTask(task, phase);
+      return;
+    }
+    const int workers = pool_->size();
+    pool_->Run([&](int k) {
+      for (int task = k; task < tasks; task += workers) RunTask(task, phase);
+    });
+  };
+  if (parts_ == 1) {
+    run_phase(0);
+  } else {
+    run_phase(1);
+    run_phase(2);
+  }
+  for (std::size_t r = 0; r < replicas_.size(); ++r) {
+    Replica& rep = replicas_[r];
+    rep.ring_step[Slot(t + 1)] = t + 1;
+    StepView& v = views_[r];
+    v.step = t;
+    v.states = rep.ring[Slot(t)];
+    v.refs = RefsAt(t);
+    v.inputs = rep.inputs;
   }
   step_ = t + 1;
-  // r(t + 2) replaces r(t - tau_m - 1); r(t) stays valid for the returned view.
-  reference_.FillAll(t + 2, &RefSlot(t + 2));
-  return view_;
+  return views_;
 }
+
+}  // namespace detail
+
+Simulator::Simulator(const SwarmSpec& spec, const SimulatorOptions& options)
+    : engine_(std::make_unique<detail::SimulatorEngine>(
+          spec, std::vector<std::uint64_t>{spec.seed}, options)) {}
+Simulator::~Simulator() = default;
+const Topology& Simulator::topology() const { return engine_->topology(); }
+std::int64_t Simulator::step() const { return engine_->step(); }
+const std::vector<AgentState>& Simulator::states() const { return engine_->states(0); }
+const std::vector<Reference>& Simulator::refs() const { return engine_->refs(); }
+const StepView& Simulator::Step() { return engine_->Step()[0]; }
+
+EnsembleSimulator::EnsembleSimulator(const SwarmSpec& spec,
+                                     const std::vector<std::uint64_t>& seeds,
+                                     const SimulatorOptions& options)
+    : engine_(std::make_unique<detail::SimulatorEngine>(spec, seeds, options)) {}
+EnsembleSimulator::~EnsembleSimulator() = default;
+int EnsembleSimulator::replicas() const { return engine_->replicas(); }
+const Topology& EnsembleSimulator::topology() const { return engine_->topology(); }
+std::int64_t EnsembleSimulator::step() const { return engine_->step(); }
+const std::vector<AgentState>& EnsembleSimulator::states(int r) const {
+  return engine_->states(r);
+}
+const std::vector<Reference>& EnsembleSimulator::refs() const { return engine_->refs(); }
+std::span<const StepView> EnsembleSimulator::Step() { return engine_->Step(); }
 
 SimulationSummary RunSimulation(const SwarmSpec& spec,
                                 const std::function<void(const StepView&)>& observer) {

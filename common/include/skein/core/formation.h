@@ -36,8 +36,16 @@ class Formation {
 
   /// The circle phase at `step` (unused by static formations).
   CirclePhase PhaseAt(std::int64_t step) const;
-  /// The formation position P_i(t) given the phase of t.
-  Vec3 Position(int i, const CirclePhase& phase) const;
+  /// The formation position P_i(t) given the phase of t (inline: the simulator calls it per agent
+  /// per step).
+  Vec3 Position(int i, const CirclePhase& ph) const {
+    if (static_) return fixed_[i];
+    const double sin_phi = fixed_[i][0];
+    const double cos_phi = fixed_[i][1];
+    // R sin(wt + phi), R cos(wt + phi)
+    return {radius_m_ * (ph.sin_wt * cos_phi + ph.cos_wt * sin_phi),
+            radius_m_ * (ph.cos_wt * cos_phi - ph.sin_wt * sin_phi), 0.0};
+  }
   bool is_static() const { return static_; }
 
  private:

@@ -23,6 +23,12 @@ class LinkModel {
   /// @throws std::logic_error if a Gilbert–Elliott model is stepped out of order.
   void Step(std::int64_t step, std::vector<std::uint8_t>* alive);
 
+  /// Bernoulli links only: alive[e] for e in [begin, end) at the step of `key` (MakeStepKey(seed,
+  /// step)), the same bits as Step(); a pure function, so disjoint ranges may run concurrently.
+  void StepBernoulliRange(StepKey key, int begin, int end, std::uint8_t* alive) const;
+  bool is_bernoulli() const { return spec_.kind == LinkModelSpec::Kind::kBernoulli; }
+  std::uint64_t seed() const { return seed_; }
+
   /// Replaces the probabilities (netem's runtime reconfiguration); takes effect at the next Step.
   void set_spec(const LinkModelSpec& spec) { spec_ = spec; }
   const LinkModelSpec& spec() const { return spec_; }

@@ -32,6 +32,13 @@ class NetworkProcess {
   /// Draws step `step` (steps must be consecutive from 0 when links are Gilbert–Elliott).
   void Draw(std::int64_t step, NetworkRealization* out);
 
+  /// Draw() in parts, for a threaded caller: BeginDraw (one thread: sizes `out`, draws
+  /// Gilbert–Elliott links, which carry state) and then DrawPart(k, parts) for every k in
+  /// [0, parts), concurrently if wanted (disjoint agents, links and channels). Together they give
+  /// exactly Draw()'s bits, whatever `parts` is.
+  void BeginDraw(std::int64_t step, NetworkRealization* out);
+  void DrawPart(int part, int parts, NetworkRealization* out) const;
+
   const DelayModel& delay_model() const { return delays_; }
   const LinkModel& link_model() const { return links_; }
 

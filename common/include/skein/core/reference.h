@@ -23,8 +23,13 @@ class ReferenceModel {
   /// r_j(t) for all agents at once (one sin/cos per step instead of one per agent);
   /// bit-identical to At().
   void FillAll(std::int64_t step, std::vector<Reference>* out) const;
+  /// r_j(t) for agents j in [begin, end) into out[j] (out holds all N); bit-identical to At().
+  void FillRange(std::int64_t step, int begin, int end, Reference* out) const;
   /// kappa * Delta r_iv(t) = (r_iv(t+1) - r_iv(t)) / sigma, from two references.
-  Vec3 Feedforward(const Reference& now, const Reference& next) const;
+  Vec3 Feedforward(const Reference& now, const Reference& next) const {
+    return {(next.vel[0] - now.vel[0]) / sigma_s_, (next.vel[1] - now.vel[1]) / sigma_s_,
+            (next.vel[2] - now.vel[2]) / sigma_s_};
+  }
 
  private:
   Reference Combine(int i, std::int64_t step, const Vec3& p_now, const Vec3& p_other) const;

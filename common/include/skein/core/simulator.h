@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -33,49 +34,78 @@ struct StepView {
 /// (stream kInitialState, entity (i<<8)|component, components 0-2 position, 3-5 velocity).
 std::vector<AgentState> MakeInitialStates(const SwarmSpec& spec);
 
+/// How the simulator uses the machine; results are bit-identical for every setting.
+struct SimulatorOptions {
+  /// Threads for the step: 1 is serial; 0 is one per core. A threaded step partitions agents
+  /// (links and channels for the draws) into disjoint parts with one join between the draws and the
+  /// update, so every value is computed by the same expression as in the serial step. Small swarms
+  /// (under 2 x kMinAgentsPerPart agents) always step serially.
+  int threads = 1;
+  static constexpr int kMinAgentsPerPart = 512;
+};
+
+namespace detail {
+class SimulatorEngine;
+}
+
 /// Steps the swarm. Semantics, shared with the agent processes:
 /// - at step t agent i uses its own state of step t - tau_ii(t) and, for every alive link j-i,
 ///   xi_j(t - tau_ji(t)); before step 0 the history is the initial state (constant initial
 ///   function);
 /// - with delay compensation the sample of step s is compared with r(s), else with r(t);
 /// - the state itself advances with the current velocity (Eq. 1).
+/// Each error term s_j = k1 (x - r_x) + k2 (v - r_v) that a step needs is computed once per
+/// (agent, delay) and shared by every neighbour that reads it (with compensation once per agent
+/// and step, when the state is made); it is the same expression as the agents' CalcErrorTerm, so
+/// the inputs are bit-identical to theirs.
 class Simulator {
  public:
-  explicit Simulator(const SwarmSpec& spec);
+  explicit Simulator(const SwarmSpec& spec, const SimulatorOptions& options = {});
+  ~Simulator();
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
 
-  const Topology& topology() const { return topology_; }
-  std::int64_t step() const { return step_; }
+  const Topology& topology() const;
+  std::int64_t step() const;
   /// xi(t) for the current step t.
-  const std::vector<AgentState>& states() const { return states_; }
+  const std::vector<AgentState>& states() const;
   /// r(t) for the current step t.
-  const std::vector<Reference>& refs() const { return RefsAt(step_); }
+  const std::vector<Reference>& refs() const;
 
   /// Draws the network of step t, computes u(t), advances to t+1, and returns the view of step t
   /// (valid until the next call).
   const StepView& Step();
 
  private:
-  const std::vector<Reference>& RefsAt(std::int64_t step) const;
-  std::vector<Reference>& RefSlot(std::int64_t step);
+  std::unique_ptr<detail::SimulatorEngine> engine_;
+};
 
-  SwarmSpec spec_;
-  Topology topology_;
-  NetworkProcess network_;
-  ReferenceModel reference_;
-  int tau_m_;
-  std::int64_t step_ = 0;
-  std::vector<AgentState> states_, next_states_;
-  // xi(s) for s in [t - tau_m - 1, t + 1], slot-major: ring_[SlotIndex(s) * N + i]; every agent
-  // is stored at every step, so one step per slot says what the slot holds.
-  std::vector<AgentState> ring_;
-  std::vector<std::int64_t> ring_step_;
-  std::vector<std::vector<Reference>> ref_ring_;  // r(s) for s in [t - tau_m - 1, t + 1]
-  std::vector<Vec3> inputs_;
-  std::vector<int> adj_channel_;  // channel id j -> i per adjacency entry of i, in adjacency order
-  NetworkRealization realization_;
-  StepView view_;
+/// R replicas of one swarm that differ only in their seed (initial states and network draws),
+/// stepped together for Monte Carlo: the topology, the adjacency tables and the references are
+/// computed once for all. Replica r is bit-identical to Simulator(spec with seed = seeds[r]).
+/// With several threads, each replica is stepped whole by one thread (replica r on thread
+/// r mod threads), or split by agents when there are fewer replicas than threads.
+class EnsembleSimulator {
+ public:
+  EnsembleSimulator(const SwarmSpec& spec, const std::vector<std::uint64_t>& seeds,
+                    const SimulatorOptions& options = {});
+  ~EnsembleSimulator();
+  EnsembleSimulator(const EnsembleSimulator&) = delete;
+  EnsembleSimulator& operator=(const EnsembleSimulator&) = delete;
+
+  int replicas() const;
+  const Topology& topology() const;
+  std::int64_t step() const;
+  /// xi(t) of replica r for the current step t.
+  const std::vector<AgentState>& states(int r) const;
+  /// r(t) for the current step t (the same for every replica).
+  const std::vector<Reference>& refs() const;
+
+  /// Steps every replica once; view r is replica r's step t (valid until the next call).
+  std::span<const StepView> Step();
+
+ private:
+  std::unique_ptr<detail::SimulatorEngine> engine_;
 };
 
 /// Runs spec.steps steps, calling `observer` (if set) for each step, and summarises the error.
