@@ -63,6 +63,7 @@ add_library(skein_core
   common/src/core/link_relay.cc
   common/src/core/gain_gate.cc
   common/src/core/worker_pool.cc
+  common/src/core/draw_kernels.cc
 )
 target_include_directories(skein_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/common/include>
   $<INSTALL_INTERFACE:include>)

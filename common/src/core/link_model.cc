@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "draw_kernels.h"
+
 namespace skein::core {
 
 LinkModel::LinkModel(const LinkModelSpec& spec, const Topology& topology, std::uint64_t seed)
@@ -21,10 +23,7 @@ void LinkModel::StepBernoulliRange(StepKey key, int begin, int end, std::uint8_t
   const std::uint64_t threshold = !(p >= 0.0) ? 0
                                   : p >= 1.0  ? (std::uint64_t{1} << 53)
                                               : static_cast<std::uint64_t>(std::ceil(p * 0x1.0p53));
-  const std::uint64_t* hash = survival_hash_.data();
-  for (int e = begin; e < end; ++e) {
-    alive[e] = (DrawHashed(key, hash[e]) >> 11) < threshold;
-  }
+  kernels::DrawBelow(key, survival_hash_.data(), threshold, begin, end, alive);
 }
 
 double LinkModel::StationarySurvival(const LinkModelSpec& spec) {

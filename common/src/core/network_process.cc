@@ -1,5 +1,7 @@
 #include "skein/core/network_process.h"
 
+#include "draw_kernels.h"
+
 namespace skein::core {
 
 NetworkProcess::NetworkProcess(const SwarmSpec& spec, const Topology& topology)
@@ -9,7 +11,25 @@ NetworkProcess::NetworkProcess(const SwarmSpec& spec, const Topology& topology, 
     : topology_(topology),
       seed_(seed),
       links_(spec.link, topology, seed),
-      delays_(spec.delays, topology, spec.tau_m()) {}
+      delays_(spec.delays, topology, spec.tau_m()) {
+  for (int i = 0; i < topology.num_agents(); ++i) {
+    internal_hash_.push_back(EntityHash(DrawStream::kInternalDelay, static_cast<std::uint64_t>(i)));
+    const DelaySpec& law = delays_.internal_law(i);
+    if (law.kind == DelaySpec::Kind::kFixed) internal_fixed_.emplace_back(i, law.steps);
+  }
+  channel_hash_.resize(2 * static_cast<std::size_t>(topology.num_edges()));
+  for (int e = 0; e < topology.num_edges(); ++e) {
+    const Edge& ed = topology.edges()[e];
+    channel_hash_[Topology::ChannelId(e, ed.i, ed.j)] =
+        EntityHash(DrawStream::kChannelDelay, ChannelEntity(ed.i, ed.j));
+    channel_hash_[Topology::ChannelId(e, ed.j, ed.i)] =
+        EntityHash(DrawStream::kChannelDelay, ChannelEntity(ed.j, ed.i));
+  }
+  for (int c = 0; c < static_cast<int>(channel_hash_.size()); ++c) {
+    const DelaySpec& law = delays_.channel_law(c);
+    if (law.kind == DelaySpec::Kind::kFixed) channel_fixed_.emplace_back(c, law.steps);
+  }
+}
 
 void NetworkProcess::Draw(std::int64_t step, NetworkRealization* out) {
   BeginDraw(step, out);
@@ -36,17 +56,23 @@ void NetworkProcess::DrawPart(int part, int parts, NetworkRealization* out) cons
   const int edges = topology_.num_edges();
   const int e0 = split(edges, part), e1 = split(edges, part + 1);
   if (links_.is_bernoulli()) links_.StepBernoulliRange(key, e0, e1, out->link_alive.data());
+  // Every delay as if uniform (DelayModel::Sample's uniform branch, in bulk), then the fixed laws
+  // over them: the same values as DelayModel::InternalDelay / ChannelDelay.
+  const int values = delays_.tau_m() + 1;
+  const int i0 = split(n, part), i1 = split(n, part + 1);
   int* internal = out->internal_delay.data();
-  for (int i = split(n, part); i < split(n, part + 1); ++i) {
-    internal[i] = delays_.InternalDelay(key, i);
+  if (internal_fixed_.size() != internal_hash_.size()) {  // skip the draws if every law is fixed
+    kernels::DrawIndices(key, internal_hash_.data(), values, i0, i1, internal);
+  }
+  for (const auto& [i, steps] : internal_fixed_) {
+    if (i >= i0 && i < i1) internal[i] = steps;
   }
   int* channel = out->channel_delay.data();
-  const Edge* ed = topology_.edges().data();
-  for (int e = e0; e < e1; ++e) {
-    const int c_ij = Topology::ChannelId(e, ed[e].i, ed[e].j);
-    const int c_ji = Topology::ChannelId(e, ed[e].j, ed[e].i);
-    channel[c_ij] = delays_.ChannelDelay(key, c_ij, ed[e].i, ed[e].j);
-    channel[c_ji] = delays_.ChannelDelay(key, c_ji, ed[e].j, ed[e].i);
+  if (channel_fixed_.size() != channel_hash_.size()) {
+    kernels::DrawIndices(key, channel_hash_.data(), values, 2 * e0, 2 * e1, channel);
+  }
+  for (const auto& [c, steps] : channel_fixed_) {
+    if (c >= 2 * e0 && c < 2 * e1) channel[c] = steps;
   }
 }
 

@@ -1,5 +1,7 @@
 #include "skein/core/reference.h"
 
+#include "multiversion.h"
+
 namespace skein::core {
 
 ReferenceModel::ReferenceModel(const SwarmSpec& spec)
@@ -41,9 +43,34 @@ void ReferenceModel::FillAll(std::int64_t step, std::vector<Reference>* out) con
   FillRange(step, 0, num_agents_, out->data());
 }
 
+namespace {
+
+// The circle without deployment trajectories, Combine() written out so that it vectorises over
+// agents: the same operations on the same operands, so the same bits.
+SKEIN_VECTOR_CLONES
+void FillCircle(const Formation& formation, bool printed, double sigma_s, const CirclePhase& now,
+                const CirclePhase& other, int begin, int end, Reference* out) {
+  for (int i = begin; i < end; ++i) {
+    const Vec3 p_now = formation.Position(i, now);
+    const Vec3 p_other = formation.Position(i, other);
+    Reference r;
+    r.pos = p_now;
+    for (int a = 0; a < 3; ++a) {
+      r.vel[a] = printed ? (p_now[a] - p_other[a]) / sigma_s : (p_other[a] - p_now[a]) / sigma_s;
+    }
+    out[i] = r;
+  }
+}
+
+}  // namespace
+
 void ReferenceModel::FillRange(std::int64_t step, int begin, int end, Reference* out) const {
   const CirclePhase now = formation_.PhaseAt(step);
   const CirclePhase other = formation_.PhaseAt(printed_ ? step - 1 : step + 1);
+  if (trajectories_.empty() && !formation_.is_static()) {
+    FillCircle(formation_, printed_, sigma_s_, now, other, begin, end, out);
+    return;
+  }
   for (int i = begin; i < end; ++i) {
     out[i] = Combine(i, step, formation_.Position(i, now), formation_.Position(i, other));
   }

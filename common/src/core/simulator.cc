@@ -1,10 +1,12 @@
 #include "skein/core/simulator.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "skein/core/random.h"
 #include "skein/core/worker_pool.h"
+#include "multiversion.h"
 
 namespace skein::core {
 
@@ -30,6 +32,39 @@ std::vector<AgentState> MakeInitialStates(const SwarmSpec& spec) {
   }
   return out;
 }
+
+namespace {
+
+// AddConsensusTerm (controller.h) with the select done on the bits, so that the compiler cannot
+// turn it into a branch on w_ij: the same result, u + (s_j - s_i) if w_ij else u unchanged.
+inline void AddConsensusTermBranchless(const Vec3& s_i, const Vec3& s_j, bool w_ij, Vec3* u) {
+  const std::uint64_t keep_sum = std::uint64_t{0} - static_cast<std::uint64_t>(w_ij);
+#pragma GCC unroll 3
+  for (int a = 0; a < 3; ++a) {
+    const double sum = (*u)[a] + (s_j[a] - s_i[a]);
+    const auto bits = (std::bit_cast<std::uint64_t>(sum) & keep_sum) |
+                      (std::bit_cast<std::uint64_t>((*u)[a]) & ~keep_sum);
+    (*u)[a] = std::bit_cast<double>(bits);
+  }
+}
+
+// out[j] = CalcErrorTerm(gains, xi[j], r[j]) for j in [begin, end), vectorised over agents.
+SKEIN_VECTOR_CLONES
+void CalcErrorTerms(Gains gains, const AgentState* xi, const Reference* r, int begin, int end,
+                    Vec3* out) {
+  for (int j = begin; j < end; ++j) out[j] = CalcErrorTerm(gains, xi[j], r[j]);
+}
+
+// out[i] = kappa Delta r_iv = (next[i].vel - now[i].vel) / sigma (ReferenceModel::Feedforward).
+SKEIN_VECTOR_CLONES
+void CalcFeedforward(double sigma_s, const Reference* now, const Reference* next, int begin,
+                     int end, Vec3* out) {
+  for (int i = begin; i < end; ++i) {
+    for (int a = 0; a < 3; ++a) out[i][a] = (next[i].vel[a] - now[i].vel[a]) / sigma_s;
+  }
+}
+
+}  // namespace
 
 namespace detail {
 
@@ -88,6 +123,7 @@ class SimulatorEngine {
   bool shared_terms_;  // error terms computed once per (agent, delay), else per neighbour
   std::int64_t step_ = 0;
   std::vector<std::vector<Reference>> ref_ring_;  // r(s) for s in [t - tau_m - 1, t + 1]
+  std::vector<Vec3> ff_ring_[2];  // kappa Delta r_v(s) for s = t (slot t & 1) and t + 1
   std::vector<int> adj_channel_;  // channel id j -> i per adjacency entry of i, in adjacency order
   std::vector<Replica> replicas_;
   std::vector<StepView> views_;
@@ -114,6 +150,8 @@ SimulatorEngine::SimulatorEngine(const SwarmSpec& spec, const std::vector<std::u
   }
   for (std::int64_t s = -tau_m_; s <= 1; ++s) reference_.FillAll(s, &RefSlot(s));
   for (std::vector<Reference>& slot : ref_ring_) slot.resize(n);
+  for (std::vector<Vec3>& slot : ff_ring_) slot.resize(n);
+  CalcFeedforward(spec_.sigma_s, RefsAt(0).data(), RefsAt(1).data(), 0, n, ff_ring_[0].data());
   // Shared terms cost tau_m + 1 error terms per agent and step without compensation (one with),
   // per-neighbour terms 1 + degree: take the cheaper.
   const double mean_degree = n > 0 ? 2.0 * topology_.num_edges() / n : 0.0;
@@ -174,8 +212,7 @@ void SimulatorEngine::DrawAndPrepare(Replica& rep, int part) {
       for (int j = i0; j < i1; ++j) out[j] = CalcErrorTerm(gains, AgentState{}, ref_now[j]);
       continue;
     }
-    const AgentState* xi = rep.ring[slot].data();
-    for (int j = i0; j < i1; ++j) out[j] = CalcErrorTerm(gains, xi[j], ref_now[j]);
+    CalcErrorTerms(gains, rep.ring[slot].data(), ref_now, i0, i1, out);
   }
 }
 
@@ -195,6 +232,7 @@ void SimulatorEngine::Update(Replica& rep, int part) {
   const int* channel_delay = rep.realization.channel_delay.data();
   const Reference* ref_now = RefsAt(t).data();
   const Reference* ref_next = RefsAt(t + 1).data();
+  const Vec3* ff_now = ff_ring_[t & 1].data();
   const int* adj = topology_.neighbours_begin(0);
   const int* adj_edge = topology_.neighbour_edges_begin(0);
   const int* adj_channel = adj_channel_.data();
@@ -247,15 +285,17 @@ void SimulatorEngine::Update(Replica& rep, int part) {
         self_held ? term(tau_ii, i)
                   : CalcErrorTerm(gains, AgentState{}, compensated ? RefsAt(t - tau_ii)[i]
                                                                    : ref_now[i]);
-    Vec3 u = StartControlInput(s_i, reference_.Feedforward(ref_now[i], ref_next[i]));
+    Vec3 u = StartControlInput(s_i, ff_now[i]);
     const int k0 = topology_.adjacency_offset(i), k1 = topology_.adjacency_offset(i + 1);
     for (int k = k0; k < k1; ++k) {
       const int j = adj[k];
-      const int tau_ji = channel_delay[adj_channel[k]];
-      const bool held = static_cast<unsigned>(tau_ji) <= tau_max && valid[tau_ji] != 0;
-      const bool w_ij = held && alive[adj_edge[k]] != 0;
-      // A sample that is not held is discarded by the select in AddConsensusTerm.
-      AddConsensusTerm(s_i, term(held ? tau_ji : 0, j), w_ij, &u);
+      const auto tau_ji = static_cast<unsigned>(channel_delay[adj_channel[k]]);
+      const unsigned in_range = tau_ji <= tau_max ? 1U : 0U;
+      const unsigned l = in_range != 0 ? tau_ji : 0U;
+      // w_ij: alive and held. Bitwise, not &&: alive is a coin flip per step, and a branch on it
+      // would mispredict about a third of the time.
+      const bool w_ij = (in_range & valid[l] & alive[adj_edge[k]]) != 0;
+      AddConsensusTermBranchless(s_i, term(static_cast<int>(l), j), w_ij, &u);
     }
     inputs[i] = u;
     xi_next[i] = StepModel(xi[i], u, sigma_s);
@@ -278,8 +318,13 @@ void SimulatorEngine::RunTask(int task, int phase) {
     } else {
       Update<false>(rep, part);
     }
-    if (r == 0) reference_.FillRange(step_ + 2, PartBegin(part), PartBegin(part + 1),
-                                     RefSlot(step_ + 2).data());
+    if (r == 0) {
+      // The shared per-step work, for the next step: r(t + 2) and kappa Delta r_v(t + 1).
+      const int i0 = PartBegin(part), i1 = PartBegin(part + 1);
+      reference_.FillRange(step_ + 2, i0, i1, RefSlot(step_ + 2).data());
+      CalcFeedforward(spec_.sigma_s, RefsAt(step_ + 1).data(), RefsAt(step_ + 2).data(), i0, i1,
+                      ff_ring_[(step_ + 1) & 1].data());
+    }
   }
 }
 

@@ -4,6 +4,7 @@
 /// The reference simulator, the analyses and (later) netem all draw through this one type.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "skein/core/delay_model.h"
@@ -47,6 +48,10 @@ class NetworkProcess {
   std::uint64_t seed_;
   LinkModel links_;
   DelayModel delays_;
+  // The uniform delays drawn in bulk (draw_kernels.h): entity hashes in agent and channel order,
+  // and the few fixed laws written over them.
+  std::vector<std::uint64_t> internal_hash_, channel_hash_;
+  std::vector<std::pair<int, int>> internal_fixed_, channel_fixed_;  // (index, steps)
 };
 
 }  // namespace skein::core
