@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "skein/core/link_model.h"
+
 namespace skein::core {
 namespace {
 
@@ -48,6 +50,36 @@ TEST(RandomTest, IndicesAndUnitsAreUniform) {
   EXPECT_LT(ToUnit(~0ULL), 1.0);
   EXPECT_EQ(ToIndex(~0ULL, 3), 2);
   EXPECT_EQ(ToIndex(0, 3), 0);
+}
+
+// The link model decides survival as (draw >> 11) < ceil(p 2^53) instead of ToUnit(draw) < p:
+// equal for every draw, including at the threshold and for p outside [0, 1].
+TEST(RandomTest, BernoulliSurvivalIsTheToUnitCompare) {
+  const Topology topo(64, [] {
+    std::vector<Edge> e;
+    for (int i = 0; i < 64; ++i) e.push_back({i, (i + 1) % 64});
+    return e;
+  }());
+  for (const double p : {0.0, 1e-300, 0x1.0p-53, 0.3, 0.7, 0.5, std::nextafter(0.5, 1.0), 1.0,
+                         1.5, -0.25}) {
+    LinkModelSpec spec;
+    spec.p = p;
+    LinkModel links(spec, topo, 99);
+    std::vector<std::uint8_t> alive;
+    for (std::int64_t t = 0; t < 200; ++t) {
+      links.Step(t, &alive);
+      const StepKey key = MakeStepKey(99, t);
+      for (int e = 0; e < topo.num_edges(); ++e) {
+        const Edge& ed = topo.edges()[e];
+        const bool want = ToUnit(Draw(key, DrawStream::kLinkSurvival, LinkEntity(ed.i, ed.j))) < p;
+        ASSERT_EQ(alive[e] != 0, want) << "p " << p << " t " << t << " e " << e;
+      }
+    }
+  }
+  // At the threshold: the largest draw below p = 0.5 survives, the one at it does not.
+  const std::uint64_t half = std::uint64_t{1} << 63;
+  EXPECT_TRUE(ToUnit(half - 1) < 0.5);
+  EXPECT_FALSE(ToUnit(half) < 0.5);
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 #include "multiversion.h"
 
 // SplitMix64 needs 64-bit multiplies: native with AVX-512DQ, three 32-bit ones with AVX2.
-#define SKEIN_DRAW_CLONES SKEIN_VECTOR_CLONES
+#define SKEIN_DRAW_CLONES SKEIN_INTEGER_CLONES
 
 namespace skein::core::kernels {
 

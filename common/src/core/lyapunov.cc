@@ -1,9 +1,12 @@
 #include "skein/core/lyapunov.h"
 
+#include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <sstream>
 
 #include "skein/core/random.h"
+#include "skein/core/worker_pool.h"
 
 namespace skein::core {
 
@@ -54,40 +57,61 @@ Eigen::VectorXd RandomUnitVector(int n, std::uint64_t seed) {
   return v / v.norm();
 }
 
-LyapunovEstimate EstimateLyapunovExponent(const SwarmSpec& spec, const Topology& topology, int runs,
-                                          std::int64_t steps, std::uint64_t seed,
-                                          const std::function<void(const std::string&)>& progress) {
+namespace {
+
+// The exponent of one run: propagate a random unit vector through `steps` products with Phi(t).
+double RunLyapunov(const SwarmSpec& spec, const Topology& topology, std::int64_t steps,
+                   std::uint64_t run_seed) {
   const int tau_m = spec.tau_m();
   const int dim = 2 * topology.num_agents() * (tau_m + 1);
+  NetworkRealization r;
+  Eigen::MatrixXd x(dim, 1), y(dim, 1);
+  NetworkProcess net(spec, topology, run_seed);
+  x.col(0) = RandomUnitVector(dim, run_seed);
+  double log_growth = 0.0;
+  for (std::int64_t t = 0; t < steps; ++t) {
+    net.Draw(t, &r);
+    ApplyErrorSystem(topology, spec.gains, spec.sigma_s, tau_m, r, x, &y);
+    const double norm = y.norm();
+    log_growth += std::log(norm);
+    x.swap(y);
+    x /= norm;
+  }
+  return log_growth / static_cast<double>(steps);
+}
+
+}  // namespace
+
+LyapunovEstimate EstimateLyapunovExponent(const SwarmSpec& spec, const Topology& topology, int runs,
+                                          std::int64_t steps, std::uint64_t seed,
+                                          const std::function<void(const std::string&)>& progress,
+                                          int threads) {
+  const int tau_m = spec.tau_m();
   LyapunovEstimate est;
   est.tau_m = tau_m;
   est.runs = runs;
   est.steps = steps;
-  std::vector<double> per_run;
-  NetworkRealization r;
-  Eigen::MatrixXd x(dim, 1), y(dim, 1);
+  std::vector<double> per_run(static_cast<std::size_t>(std::max(runs, 0)));
   const StepKey run_key = MakeStepKey(seed, tau_m);
-  for (int run = 0; run < runs; ++run) {
-    const std::uint64_t run_seed =
-        Draw(run_key, DrawStream::kMonteCarlo, static_cast<std::uint64_t>(run));
-    NetworkProcess net(spec, topology, run_seed);
-    x.col(0) = RandomUnitVector(dim, run_seed);
-    double log_growth = 0.0;
-    for (std::int64_t t = 0; t < steps; ++t) {
-      net.Draw(t, &r);
-      ApplyErrorSystem(topology, spec.gains, spec.sigma_s, tau_m, r, x, &y);
-      const double norm = y.norm();
-      log_growth += std::log(norm);
-      x.swap(y);
-      x /= norm;
+  std::mutex progress_mutex;
+  int done = 0;
+  const int workers = std::max(1, std::min(ResolveThreads(threads), runs));
+  WorkerPool pool(workers);
+  pool.Run([&](int k) {
+    for (int run = k; run < runs; run += workers) {
+      const std::uint64_t run_seed =
+          Draw(run_key, DrawStream::kMonteCarlo, static_cast<std::uint64_t>(run));
+      per_run[run] = RunLyapunov(spec, topology, steps, run_seed);
+      if (!progress) continue;
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      ++done;
+      if (runs <= 16 || done % std::max(1, runs / 8) == 0 || done == runs) {
+        std::ostringstream os;
+        os << "lyapunov tau_m=" << tau_m << ": run " << done << "/" << runs;
+        progress(os.str());
+      }
     }
-    per_run.push_back(log_growth / static_cast<double>(steps));
-    if (progress && (runs <= 16 || (run + 1) % (runs / 8) == 0 || run + 1 == runs)) {
-      std::ostringstream os;
-      os << "lyapunov tau_m=" << tau_m << ": run " << run + 1 << "/" << runs;
-      progress(os.str());
-    }
-  }
+  });
   double mean = 0.0;
   for (const double g : per_run) mean += g;
   mean /= runs;
@@ -105,7 +129,7 @@ std::vector<LyapunovEstimate> ScanLyapunov(const SwarmSpec& spec, const Topology
   for (int tau = MinScanTau(spec, options.laws); tau <= options.tau_cap; ++tau) {
     const SwarmSpec s = MakeDelayScanSpec(spec, tau, options.laws);
     out.push_back(EstimateLyapunovExponent(s, topology, options.runs, options.steps, options.seed,
-                                           options.progress));
+                                           options.progress, options.threads));
     if (options.progress) {
       std::ostringstream os;
       os << "lyapunov tau_m=" << tau << ": exponent " << out.back().exponent << " +- "

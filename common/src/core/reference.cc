@@ -47,7 +47,7 @@ namespace {
 
 // The circle without deployment trajectories, Combine() written out so that it vectorises over
 // agents: the same operations on the same operands, so the same bits.
-SKEIN_VECTOR_CLONES
+SKEIN_FLOAT_CLONES
 void FillCircle(const Formation& formation, bool printed, double sigma_s, const CirclePhase& now,
                 const CirclePhase& other, int begin, int end, Reference* out) {
   for (int i = begin; i < end; ++i) {

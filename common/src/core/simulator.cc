@@ -49,14 +49,14 @@ inline void AddConsensusTermBranchless(const Vec3& s_i, const Vec3& s_j, bool w_
 }
 
 // out[j] = CalcErrorTerm(gains, xi[j], r[j]) for j in [begin, end), vectorised over agents.
-SKEIN_VECTOR_CLONES
+SKEIN_FLOAT_CLONES
 void CalcErrorTerms(Gains gains, const AgentState* xi, const Reference* r, int begin, int end,
                     Vec3* out) {
   for (int j = begin; j < end; ++j) out[j] = CalcErrorTerm(gains, xi[j], r[j]);
 }
 
 // out[i] = kappa Delta r_iv = (next[i].vel - now[i].vel) / sigma (ReferenceModel::Feedforward).
-SKEIN_VECTOR_CLONES
+SKEIN_FLOAT_CLONES
 void CalcFeedforward(double sigma_s, const Reference* now, const Reference* next, int begin,
                      int end, Vec3* out) {
   for (int i = begin; i < end; ++i) {

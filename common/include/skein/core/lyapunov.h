@@ -42,10 +42,14 @@ struct LyapunovEstimate {
 };
 
 /// Estimates the exponent for `spec` as given (its delay laws and tau_m). Run r uses the seed
-/// Draw(MakeStepKey(seed, tau_m), kMonteCarlo, r).
+/// Draw(MakeStepKey(seed, tau_m), kMonteCarlo, r). The runs are an ensemble spread over `threads`
+/// threads (0: one per core; run r on thread r mod threads); each run's exponent is computed by
+/// the same code whatever the thread, and the mean and CI sum them in run order, so the result is
+/// bit-identical for every thread count.
 LyapunovEstimate EstimateLyapunovExponent(
     const SwarmSpec& spec, const Topology& topology, int runs, std::int64_t steps,
-    std::uint64_t seed, const std::function<void(const std::string&)>& progress = {});
+    std::uint64_t seed, const std::function<void(const std::string&)>& progress = {},
+    int threads = 0);
 
 struct LyapunovOptions {
   int runs = 32;
@@ -55,7 +59,8 @@ struct LyapunovOptions {
   ScanDelayLaws laws = ScanDelayLaws::kAllUniform;
   /// Stop after the first tau_m whose exponent is positive.
   bool stop_when_positive = true;
-  std::function<void(const std::string&)> progress;
+  std::function<void(const std::string&)> progress;  ///< may be called from any worker thread
+  int threads = 0;  ///< Monte Carlo threads (0: one per core); the result does not depend on it
 };
 
 /// Estimates for tau_m = MinScanTau, ..., options.tau_cap (scan delay laws as in mean_square.h).
