@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Measures skein's reference simulator (core::Simulator::Step, Google Benchmark binary) and the
 # vectorised numpy peer (bench/peer_numpy.py) on the same scenarios in one run, and prints
-#   N, graph, skein agent-steps/s, numpy agent-steps/s, ratio
-# for N = 4, 256, 4096 on a ring and on a random 6-regular graph (tau_m = 2, p = 0.7).
+#   N, graph, skein agent-steps/s, numpy agent-steps/s, ratio, skein on 2 threads, its speed-up
+# for N = 4, 256, 4096 (and 65536 without the peer) on a ring and on a random 6-regular graph
+# (tau_m = 2, p = 0.7); then the ensemble (8 replicas, N = 256 ring) and the Lyapunov Monte Carlo
+# on 1 and 2 threads. One-thread rates are per CPU second; 2-thread, ensemble and Monte Carlo
+# rates per wall second (on a busy machine they fall with the load).
 #
 # Usage: bench/run_benchmarks.sh [path/to/skein-bench]
 #   SKEIN_BENCH  the benchmark binary (default build/skein-bench; the first argument wins)
@@ -37,7 +40,9 @@ fi
 mkdir -p "$out_dir"
 
 echo "== skein: $bench"
-"${pin[@]}" "$bench" --benchmark_filter='^BM_SimulatorStep_' --benchmark_repetitions="$reps" \
+"${pin[@]}" "$bench" \
+  --benchmark_filter='^(BM_SimulatorStep_|BM_SimulatorStepThreads2_|BM_EnsembleStep_|BM_LyapunovMonteCarlo)' \
+  --benchmark_repetitions="$reps" \
   --benchmark_format=console --benchmark_out="$out_dir/skein-bench.json" \
   --benchmark_out_format=json
 
@@ -59,22 +64,37 @@ import json
 import statistics
 import sys
 
-skein = {}
+skein, threads2, extra = {}, {}, {}
+graphs = {"Ring": "ring", "Regular6": "regular6"}
 for b in json.load(open(sys.argv[1]))["benchmarks"]:
     if b.get("run_type") != "iteration" or "items_per_second" not in b:
         continue
-    # BM_SimulatorStep_Ring/N:256 -> ("ring", 256)
-    name, arg = b["run_name"].split("/")
-    graph = {"BM_SimulatorStep_Ring": "ring", "BM_SimulatorStep_Regular6": "regular6"}[name]
-    skein.setdefault((graph, int(arg.split(":")[1])), []).append(b["items_per_second"])
+    # BM_SimulatorStep_Ring/N:256 -> ("ring", 256); a /real_time suffix may follow
+    name, arg = b["run_name"].split("/")[:2]
+    value = int(arg.split(":")[1])
+    if name.startswith("BM_SimulatorStep_"):
+        skein.setdefault((graphs[name.split("_")[-1]], value), []).append(b["items_per_second"])
+    elif name.startswith("BM_SimulatorStepThreads2_"):
+        threads2.setdefault((graphs[name.split("_")[-1]], value), []).append(b["items_per_second"])
+    else:
+        extra.setdefault((name, value), []).append(b["items_per_second"])
 peer = {}
 for line in open(sys.argv[2]):
     d = json.loads(line)
     peer.setdefault((d["graph"], d["n"]), []).append(d["agent_steps_per_s"])
 
-print(f"{'N':>6}  {'graph':<9} {'skein agent-steps/s':>20} {'numpy agent-steps/s':>20} {'ratio':>8}")
+print(f"{'N':>6}  {'graph':<9} {'skein agent-steps/s':>20} {'numpy agent-steps/s':>20} {'ratio':>8}"
+      f" {'skein 2 threads':>16} {'x1 thread':>10}")
 for key in sorted(skein, key=lambda k: (k[0] != "ring", k[1])):
     s = statistics.median(skein[key])
     p = statistics.median(peer[key]) if key in peer else float("nan")
-    print(f"{key[1]:>6}  {key[0]:<9} {s:>20.4g} {p:>20.4g} {s / p:>8.1f}")
+    t2 = statistics.median(threads2[key]) if key in threads2 else float("nan")
+    print(f"{key[1]:>6}  {key[0]:<9} {s:>20.4g} {p:>20.4g} {s / p:>8.1f} {t2:>16.4g} {t2 / s:>10.2f}")
+if extra:
+    print()
+    print(f"{'benchmark':<28} {'threads':>7} {'items/s':>12} {'x1 thread':>10}")
+    for (name, threads) in sorted(extra):
+        v = statistics.median(extra[(name, threads)])
+        one = statistics.median(extra.get((name, 1), [float("nan")]))
+        print(f"{name:<28} {threads:>7} {v:>12.4g} {v / one:>10.2f}")
 EOF

@@ -3,7 +3,8 @@
 // settings: sigma = 0.2 s, t_m = 0.4 s (tau_m = 2, internal and channel delays uniform on
 // {0, 1, 2}), Bernoulli links with p = 0.7, the consistent circle formation and K = [0.08, 0.13].
 // The timed loop is Step() only: no observer, no summary, no I/O. items_per_second is per CPU
-// second (Google Benchmark's default), so a busy machine inflates wall time but not the rate.
+// second (Google Benchmark's default), so a busy machine inflates wall time but not the rate;
+// the threaded, ensemble and Monte Carlo cases below use real time instead.
 //
 // Both graphs come from core::GenerateEdges (skein/core/topology_generator.h). The 6-regular graph
 // is the union of six random perfect matchings (each adds one to every degree) drawn with
@@ -18,6 +19,7 @@
 #include <cmath>
 #include <vector>
 
+#include "skein/core/lyapunov.h"
 #include "skein/core/simulator.h"
 #include "skein/core/swarm_spec.h"
 #include "skein/core/topology_generator.h"
@@ -70,10 +72,10 @@ bool AllFinite(const std::vector<AgentState>& states) {
   });
 }
 
-void RunStepBenchmark(benchmark::State& state, Graph graph) {
+void RunStepBenchmark(benchmark::State& state, Graph graph, int threads = 1) {
   const int n = static_cast<int>(state.range(0));
   const SwarmSpec spec = MakeSpec(n, graph);
-  Simulator sim(spec);
+  Simulator sim(spec, {.threads = threads});
   // Warm up past the initial function (t < tau_m) so the timed loop sees steady-state lookups.
   for (int t = 0; t < 8; ++t) sim.Step();
   for (auto _ : state) {
@@ -88,6 +90,7 @@ void RunStepBenchmark(benchmark::State& state, Graph graph) {
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["N"] = n;
   state.counters["edges"] = static_cast<double>(spec.edges.size());
+  state.counters["threads"] = threads;
 }
 
 void BM_SimulatorStep_Ring(benchmark::State& state) { RunStepBenchmark(state, Graph::kRing); }
@@ -97,6 +100,61 @@ void BM_SimulatorStep_Regular6(benchmark::State& state) {
 
 BENCHMARK(BM_SimulatorStep_Ring)->ArgName("N")->Arg(4)->Arg(256)->Arg(4096);
 BENCHMARK(BM_SimulatorStep_Regular6)->ArgName("N")->Arg(4)->Arg(256)->Arg(4096);
+
+// The threaded step on two threads (SimulatorOptions::threads = 2). Real time, not CPU time:
+// items_per_second counts agent-steps per wall second, since two threads use two CPU seconds per
+// second (UseRealTime); on a busy machine this rate drops with the load.
+void BM_SimulatorStepThreads2_Ring(benchmark::State& state) {
+  RunStepBenchmark(state, Graph::kRing, 2);
+}
+void BM_SimulatorStepThreads2_Regular6(benchmark::State& state) {
+  RunStepBenchmark(state, Graph::kRegular6, 2);
+}
+BENCHMARK(BM_SimulatorStepThreads2_Ring)->ArgName("N")->Arg(4096)->Arg(65536)->UseRealTime();
+BENCHMARK(BM_SimulatorStepThreads2_Regular6)->ArgName("N")->Arg(4096)->Arg(65536)->UseRealTime();
+// The same large N on one thread, for the 2-thread speed-up.
+BENCHMARK(BM_SimulatorStep_Ring)->ArgName("N")->Arg(65536)->UseRealTime();
+BENCHMARK(BM_SimulatorStep_Regular6)->ArgName("N")->Arg(65536)->UseRealTime();
+
+// EnsembleSimulator: R = 8 replicas of the N = 256 ring (Monte Carlo), agent-steps summed over
+// replicas, on 1 and 2 threads (real time).
+void BM_EnsembleStep_Ring256(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const SwarmSpec spec = MakeSpec(256, Graph::kRing);
+  std::vector<std::uint64_t> seeds;
+  for (int r = 0; r < 8; ++r) seeds.push_back(spec.seed + static_cast<std::uint64_t>(r));
+  EnsembleSimulator ens(spec, seeds, {.threads = threads});
+  for (int t = 0; t < 8; ++t) ens.Step();
+  for (auto _ : state) {
+    const std::span<const StepView> v = ens.Step();
+    benchmark::DoNotOptimize(v.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * 256 * static_cast<std::int64_t>(seeds.size()));
+  state.counters["threads"] = threads;
+}
+BENCHMARK(BM_EnsembleStep_Ring256)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
+
+// The Lyapunov Monte Carlo (EstimateLyapunovExponent) of the paper's swarm (N = 4 ring,
+// p = 0.7, tau_m = 2 uniform): 8 runs x 5000 steps on 1 and 2 threads (real time); items are
+// run-steps.
+void BM_LyapunovMonteCarlo(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  SwarmSpec spec = MakeSpec(4, Graph::kRing);
+  const Topology topology(spec.num_agents, spec.edges);
+  for (auto _ : state) {
+    const LyapunovEstimate e = EstimateLyapunovExponent(spec, topology, 8, 5000, 1, {}, threads);
+    benchmark::DoNotOptimize(e.exponent);
+  }
+  state.SetItemsProcessed(state.iterations() * 8 * 5000);
+  state.counters["threads"] = threads;
+}
+BENCHMARK(BM_LyapunovMonteCarlo)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace skein::core

@@ -60,8 +60,8 @@ TEST(RandomTest, BernoulliSurvivalIsTheToUnitCompare) {
     for (int i = 0; i < 64; ++i) e.push_back({i, (i + 1) % 64});
     return e;
   }());
-  for (const double p : {0.0, 1e-300, 0x1.0p-53, 0.3, 0.7, 0.5, std::nextafter(0.5, 1.0), 1.0,
-                         1.5, -0.25}) {
+  for (const double p :
+       {0.0, 1e-300, 0x1.0p-53, 0.3, 0.7, 0.5, std::nextafter(0.5, 1.0), 1.0, 1.5, -0.25}) {
     LinkModelSpec spec;
     spec.p = p;
     LinkModel links(spec, topo, 99);

@@ -85,7 +85,6 @@ TEST(SimulatorTest, DivergenceIsDetected) {
   EXPECT_GE(s.divergence_step, 0);
 }
 
-
 // ---- Threaded step, ensemble and the shared error terms: bit for bit.
 
 // A scenario for the bit-exactness tests: N agents on `graph`, uniform or fixed delays, Bernoulli

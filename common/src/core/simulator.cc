@@ -4,9 +4,9 @@
 #include <bit>
 #include <cmath>
 
+#include "multiversion.h"
 #include "skein/core/random.h"
 #include "skein/core/worker_pool.h"
-#include "multiversion.h"
 
 namespace skein::core {
 
@@ -259,8 +259,8 @@ void SimulatorEngine::Update(Replica& rep, int part) {
     const std::size_t slot = Slot(t - l);
     valid[l] = rep.ring_step[slot] == t - l;
     xi_at[l] = rep.ring[slot].data();
-    err_at[l] = kShared ? rep.err[compensated ? slot : static_cast<std::size_t>(l)].data()
-                        : nullptr;
+    err_at[l] =
+        kShared ? rep.err[compensated ? slot : static_cast<std::size_t>(l)].data() : nullptr;
   }
   const auto tau_max = static_cast<unsigned>(tau_m_);
   const AgentState* xi = rep.ring[Slot(t)].data();
@@ -281,10 +281,9 @@ void SimulatorEngine::Update(Replica& rep, int part) {
     const int tau_ii = internal_delay[i];
     const bool self_held = static_cast<unsigned>(tau_ii) <= tau_max && valid[tau_ii] != 0;
     // A sample that is not held counts as the zero state (as the agents' StateHistory does).
-    const Vec3 s_i =
-        self_held ? term(tau_ii, i)
-                  : CalcErrorTerm(gains, AgentState{}, compensated ? RefsAt(t - tau_ii)[i]
-                                                                   : ref_now[i]);
+    const Vec3 s_i = self_held ? term(tau_ii, i)
+                               : CalcErrorTerm(gains, AgentState{},
+                                               compensated ? RefsAt(t - tau_ii)[i] : ref_now[i]);
     Vec3 u = StartControlInput(s_i, ff_now[i]);
     const int k0 = topology_.adjacency_offset(i), k1 = topology_.adjacency_offset(i + 1);
     for (int k = k0; k < k1; ++k) {
@@ -368,8 +367,8 @@ std::span<const StepView> SimulatorEngine::Step() {
 }  // namespace detail
 
 Simulator::Simulator(const SwarmSpec& spec, const SimulatorOptions& options)
-    : engine_(std::make_unique<detail::SimulatorEngine>(
-          spec, std::vector<std::uint64_t>{spec.seed}, options)) {}
+    : engine_(std::make_unique<detail::SimulatorEngine>(spec, std::vector<std::uint64_t>{spec.seed},
+                                                        options)) {}
 Simulator::~Simulator() = default;
 const Topology& Simulator::topology() const { return engine_->topology(); }
 std::int64_t Simulator::step() const { return engine_->step(); }
@@ -377,17 +376,14 @@ const std::vector<AgentState>& Simulator::states() const { return engine_->state
 const std::vector<Reference>& Simulator::refs() const { return engine_->refs(); }
 const StepView& Simulator::Step() { return engine_->Step()[0]; }
 
-EnsembleSimulator::EnsembleSimulator(const SwarmSpec& spec,
-                                     const std::vector<std::uint64_t>& seeds,
+EnsembleSimulator::EnsembleSimulator(const SwarmSpec& spec, const std::vector<std::uint64_t>& seeds,
                                      const SimulatorOptions& options)
     : engine_(std::make_unique<detail::SimulatorEngine>(spec, seeds, options)) {}
 EnsembleSimulator::~EnsembleSimulator() = default;
 int EnsembleSimulator::replicas() const { return engine_->replicas(); }
 const Topology& EnsembleSimulator::topology() const { return engine_->topology(); }
 std::int64_t EnsembleSimulator::step() const { return engine_->step(); }
-const std::vector<AgentState>& EnsembleSimulator::states(int r) const {
-  return engine_->states(r);
-}
+const std::vector<AgentState>& EnsembleSimulator::states(int r) const { return engine_->states(r); }
 const std::vector<Reference>& EnsembleSimulator::refs() const { return engine_->refs(); }
 std::span<const StepView> EnsembleSimulator::Step() { return engine_->Step(); }
 
