@@ -4,6 +4,7 @@
 /// The reference simulator, the analyses and (later) netem all draw through this one type.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "skein/core/delay_model.h"
@@ -32,6 +33,13 @@ class NetworkProcess {
   /// Draws step `step` (steps must be consecutive from 0 when links are Gilbert–Elliott).
   void Draw(std::int64_t step, NetworkRealization* out);
 
+  /// Draw() in parts, for a threaded caller: BeginDraw (one thread: sizes `out`, draws
+  /// Gilbert–Elliott links, which carry state) and then DrawPart(k, parts) for every k in
+  /// [0, parts), concurrently if wanted (disjoint agents, links and channels). Together they give
+  /// exactly Draw()'s bits, whatever `parts` is.
+  void BeginDraw(std::int64_t step, NetworkRealization* out);
+  void DrawPart(int part, int parts, NetworkRealization* out) const;
+
   const DelayModel& delay_model() const { return delays_; }
   const LinkModel& link_model() const { return links_; }
 
@@ -40,6 +48,10 @@ class NetworkProcess {
   std::uint64_t seed_;
   LinkModel links_;
   DelayModel delays_;
+  // The uniform delays drawn in bulk (draw_kernels.h): entity hashes in agent and channel order,
+  // and the few fixed laws written over them.
+  std::vector<std::uint64_t> internal_hash_, channel_hash_;
+  std::vector<std::pair<int, int>> internal_fixed_, channel_fixed_;  // (index, steps)
 };
 
 }  // namespace skein::core
