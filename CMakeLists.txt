@@ -62,6 +62,7 @@ add_library(skein_core
   common/src/core/agent_controller.cc
   common/src/core/link_relay.cc
   common/src/core/gain_gate.cc
+  common/src/core/spectral_bound.cc
 )
 target_include_directories(skein_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/common/include>
   $<INSTALL_INTERFACE:include>)
@@ -162,6 +163,7 @@ set(SKEIN_TEST_SOURCES
   tests/core/simulator_test.cc
   tests/core/error_system_test.cc
   tests/core/stability_test.cc
+  tests/core/spectral_bound_test.cc
   tests/core/delay_margin_test.cc
   tests/core/mean_square_test.cc
   tests/core/paper_reproduction_test.cc

@@ -396,10 +396,17 @@ int RunAgent(const AgentOptions& given) {
   CheckAgentOptions(options, spec);
   cli::LoadedDds dds = cli::LoadDds(options.dds);
   config::ApplyHostConfig(host, &dds.settings);
-  const core::DelayFreeVerdict verdict = core::CheckDelayFreeStability(spec);
-  if (!verdict.stable) {
-    spdlog::error("gains not stable without delay: {}", verdict.reason);
-    if (!options.force) return cli::kExitUnstable;
+  if (options.force) {
+    spdlog::warn("--force given: the delay-free gain check is skipped");
+  } else if (const core::DelayFreeVerdict verdict = core::CheckDelayFreeStability(spec);
+             !verdict.stable) {
+    spdlog::error("gains not {}stable without delay: {}", verdict.undecided ? "proven " : "",
+                  verdict.reason);
+    return cli::kExitUnstable;
+  }
+  if (options.check_only) {
+    spdlog::info("--check-only: the start-up checks passed; no DDS entity created");
+    return cli::kExitOk;
   }
   cli::InstallStopHandlers();
   return dds::RunRecreatingOnStall([&](bool recover) {

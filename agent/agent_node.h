@@ -31,8 +31,9 @@ class AgentNode {
 };
 
 /// skein-agent after parsing: loads the scenario and the DDS settings, applies the start-up checks
-/// (options, delay-free stability unless --force) and runs an AgentNode. The host file
-/// (--host-config) may set the id. @returns the exit code.
+/// (options, delay-free stability unless --force) and runs an AgentNode; with --check-only it
+/// returns before any DDS entity exists. The host file (--host-config) may set the id.
+/// @returns the exit code.
 int RunAgent(const AgentOptions& given);
 
 /// skein-agent's main. @returns the exit code.

@@ -22,7 +22,11 @@ void AddAgentOptions(CLI::App& app, AgentOptions* o) {
                  "'spread' gives agent i (i - 1) / N * 0.5")
       ->capture_default_str();
   cli::AddRtPriorityOption(app, &o->rt_priority, "control loop");
-  app.add_flag("--force", o->force, "run even if the gains are not stable without delay");
+  app.add_flag("--force", o->force,
+               "skip the delay-free gain check (run even if the gains are unstable)");
+  app.add_flag("--check-only", o->check_only,
+               "run the start-up checks (scenario, host file, DDS settings, gains) and exit before "
+               "creating any DDS entity");
   cli::AddStatsJsonOption(app, &o->stats_json);
   app.add_option("--netem-timeout", o->netem_timeout_s,
                  "lockstep: stop with exit 1 when netem (the clock) has shown no sign of life for "

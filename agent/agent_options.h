@@ -24,7 +24,10 @@ struct AgentOptions {
   double mission_timeout_s = 60.0;  ///< how long to wait for the mission
   std::string tick_phase = "0";     ///< realtime: a fraction of sigma in [0, 0.5), or "spread"
   int rt_priority = 0;              ///< realtime: SCHED_FIFO priority of the control loop
-  bool force = false;               ///< run even with gains that are not delay-free stable
+  bool force = false;               ///< skip the delay-free gain check entirely
+  /// Run the start-up checks (scenario, host file, DDS settings, gains) and exit before any DDS
+  /// entity exists: 0 if they pass (times the start-up, validates a deployment).
+  bool check_only = false;
   std::string stats_json;
   /// lockstep: give up (exit 1) when netem, the clock, shows no sign of life this long [s];
   /// nullopt: DefaultNetemTimeoutS(the QoS lease)

@@ -168,7 +168,8 @@ Report BuildReport(const AnalyzeOptions& o) {
     const Topology topology(r.spec.num_agents, r.spec.edges);
     Stopwatch total, lap;
 
-    r.delay_free = core::AnalyzeDelayFree(r.spec, topology);
+    // An analysis tool: the exact dense spectrum at every N (the start-up gate bounds it sparsely).
+    r.delay_free = core::AnalyzeDelayFree(r.spec, topology, core::kMaxAgents);
     r.timings.emplace_back("delay_free", lap.Lap());
 
     r.margin_options.tau_cap = o.tau_cap;

@@ -28,7 +28,8 @@ void AddSimOptions(CLI::App& app, SimOptions* o) {
   app.add_option("--seed", o->seed, "override the random seed (default: the config's)");
   app.add_flag("--compensate", o->compensate,
                "compare delayed samples with the reference at their own step");
-  app.add_flag("--force", o->force, "run even if the gains are not delay-free stable");
+  app.add_flag("--force", o->force,
+               "skip the delay-free gain check (run even if the gains are unstable)");
   app.add_flag("--quiet", o->quiet, "no progress on stderr");
 }
 
@@ -38,15 +39,14 @@ int RunSim(const SimOptions& o, std::ostream& out) {
   if (o.seed) spec.seed = *o.seed;
   if (o.compensate) spec.delay_compensated = true;
 
-  const core::DelayFreeVerdict verdict = core::CheckDelayFreeStability(spec);
-  if (!verdict.stable) {
-    spdlog::error("the gains k1 = {}, k2 = {} are not stable without delay: {}", spec.gains.k1,
-                  spec.gains.k2, verdict.reason);
-    if (!o.force) {
-      spdlog::error("refusing to run; pass --force to run anyway");
-      return cli::kExitUnstable;
-    }
-    spdlog::warn("--force given: running anyway");
+  if (o.force) {
+    spdlog::warn("--force given: the delay-free gain check is skipped");
+  } else if (const core::DelayFreeVerdict verdict = core::CheckDelayFreeStability(spec);
+             !verdict.stable) {
+    spdlog::error("the gains k1 = {}, k2 = {} are not {}stable without delay: {}", spec.gains.k1,
+                  spec.gains.k2, verdict.undecided ? "proven " : "", verdict.reason);
+    spdlog::error("refusing to run; pass --force to run anyway");
+    return cli::kExitUnstable;
   }
 
   std::string states_path = o.states_csv;

@@ -21,7 +21,7 @@ struct SimOptions {
   std::optional<std::int64_t> steps;  ///< overrides the config's steps
   std::optional<std::uint64_t> seed;  ///< overrides the config's seed
   bool compensate = false;            ///< delay-compensated comparison (sets delay_compensated)
-  bool force = false;                 ///< run even if the gains are not delay-free stable
+  bool force = false;                 ///< skip the delay-free gain check entirely
   bool quiet = false;                 ///< no progress lines on stderr
 };
 

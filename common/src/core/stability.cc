@@ -112,15 +112,37 @@ std::string ModeSetMethodName(ModeSet::Method method) {
       return "exhaustive_subgraphs";
     case ModeSet::Method::kIntervalBound:
       return "interval_bound";
+    case ModeSet::Method::kSparseIntervalBound:
+      return "sparse_interval_bound";
   }
   return "unknown";
 }
 
+std::string TopMethodName(ModeSet::TopMethod method) {
+  return method == ModeSet::TopMethod::kDenseEigen ? "dense_eigen" : "sparse_enclosure";
+}
+
 ModeSet CalcOccurringModes(const Topology& topology, const LinkModelSpec& link,
-                           int max_exhaustive_edges, int interval_grid_points) {
+                           int max_exhaustive_edges, int interval_grid_points,
+                           int dense_max_agents) {
   ModeSet set;
+  const int points = std::max(2, interval_grid_points);
+  if (topology.num_agents() > dense_max_agents) {
+    set.method = ModeSet::Method::kSparseIntervalBound;
+    set.top_method = ModeSet::TopMethod::kSparseEnclosure;
+    set.enclosure = EncloseLambdaTop(topology);
+    set.lambda_top = set.enclosure.upper;
+    set.lambda_top_lower = set.enclosure.lower;
+    set.lambda_max_laplacian = set.lambda_top - 1.0;
+    for (int k = 0; k < points; ++k) {
+      set.lambdas.push_back(1.0 + set.lambda_max_laplacian * k / (points - 1));
+    }
+    SortUnique(&set.lambdas);
+    return set;
+  }
   const Eigen::VectorXd base = topology.CalcShiftedLaplacianEigenvalues();
   set.lambda_top = base.maxCoeff();
+  set.lambda_top_lower = set.lambda_top;
   set.lambda_max_laplacian = set.lambda_top - 1.0;
   const int num_edges = topology.num_edges();
   if (LinksNeverFail(link) || num_edges == 0) {
@@ -138,7 +160,6 @@ ModeSet CalcOccurringModes(const Topology& topology, const LinkModelSpec& link,
     }
   } else {
     set.method = ModeSet::Method::kIntervalBound;
-    const int points = std::max(2, interval_grid_points);
     for (int k = 0; k < points; ++k) {
       set.lambdas.push_back(1.0 + set.lambda_max_laplacian * k / (points - 1));
     }
@@ -186,17 +207,39 @@ std::optional<GainSuggestion> SuggestStableGains(const Gains& gains, double sigm
   return best;
 }
 
-DelayFreeReport AnalyzeDelayFree(const SwarmSpec& spec, const Topology& topology) {
+JuryVerdict DecideJury(const Gains& gains, double sigma_s, const ModeSet& modes) {
+  if (CheckJury(gains, sigma_s, modes.lambda_top)) return JuryVerdict::kStable;
+  if (!CheckJury(gains, sigma_s, modes.lambda_top_lower)) return JuryVerdict::kUnstable;
+  return JuryVerdict::kUndecided;
+}
+
+std::string JuryVerdictName(JuryVerdict verdict) {
+  switch (verdict) {
+    case JuryVerdict::kStable:
+      return "stable";
+    case JuryVerdict::kUnstable:
+      return "unstable";
+    case JuryVerdict::kUndecided:
+      return "undecided";
+  }
+  return "unknown";
+}
+
+DelayFreeReport AnalyzeDelayFree(const SwarmSpec& spec, const Topology& topology,
+                                 int dense_max_agents) {
   DelayFreeReport r;
   r.lemma1_bound = topology.CalcLemma1Bound();
-  r.modes = CalcOccurringModes(topology, spec.link);
+  r.modes = CalcOccurringModes(topology, spec.link, 16, 4001, dense_max_agents);
   r.lambda_max_laplacian = r.modes.lambda_max_laplacian;
   r.theorem1_printed_holds = CheckTheorem1Printed(spec.gains, spec.sigma_s, r.lemma1_bound);
   r.theorem1_corrected_holds = CheckTheorem1Corrected(spec.gains, spec.sigma_s, r.modes.lambda_top);
   r.theorem1_corrected_lemma1_holds =
       CheckTheorem1Corrected(spec.gains, spec.sigma_s, r.lemma1_bound + 1.0);
-  r.jury_stable = CheckJury(spec.gains, spec.sigma_s, r.modes.lambda_top);
+  r.jury_verdict = DecideJury(spec.gains, spec.sigma_s, r.modes);
+  r.jury_stable = r.jury_verdict == JuryVerdict::kStable;
   r.jury_k2_interval = CalcJuryK2Interval(spec.gains.k1, spec.sigma_s, r.modes.lambda_top);
+  r.jury_k2_interval_outer =
+      CalcJuryK2Interval(spec.gains.k1, spec.sigma_s, r.modes.lambda_top_lower);
   r.mode_radius = CalcMaxModeRadius(spec.gains, spec.sigma_s, r.modes);
   if (!r.jury_stable) r.suggestion = SuggestStableGains(spec.gains, spec.sigma_s, r.modes);
   return r;

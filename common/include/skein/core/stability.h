@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "skein/core/spectral_bound.h"
 #include "skein/core/swarm_spec.h"
 #include "skein/core/topology.h"
 
@@ -59,29 +60,53 @@ Interval CalcJuryK2Interval(double k1, double sigma_s, double lambda_top);
 /// True iff the gains lie in the Jury region for every lambda in [1, lambda_top].
 bool CheckJury(const Gains& gains, double sigma_s, double lambda_top);
 
+/// Up to this many agents the start-up check computes the spectrum of I + L densely (exact,
+/// O(N^3)); above it, a sparse enclosure of lambda_top in O(N · degree)
+/// (skein/core/spectral_bound.h).
+inline constexpr int kDenseSpectrumMaxAgents = 256;
+
 /// The eigenvalues lambda of I + L over every graph that the link model can produce.
 struct ModeSet {
   enum class Method {
     kBaseGraphOnly,        ///< links never fail: only the base graph occurs
     kExhaustiveSubgraphs,  ///< all 2^|E| subsets of alive links were enumerated
     kIntervalBound,        ///< [1, 1 + lambda_max(L_base)]: endpoints, a grid, base eigenvalues
+    /// N > dense limit: [1, upper bound on lambda_top], endpoints and a grid (no eigenvalues
+    /// computed); a superset of the lambdas that occur.
+    kSparseIntervalBound,
+  };
+  /// How lambda_top was found.
+  enum class TopMethod {
+    kDenseEigen,       ///< every eigenvalue of the N x N matrix I + L (exact to rounding)
+    kSparseEnclosure,  ///< lambda_top_lower <= lambda_top(true) <= lambda_top (spectral_bound.h)
   };
   Method method = Method::kExhaustiveSubgraphs;
+  TopMethod top_method = TopMethod::kDenseEigen;
   std::vector<double> lambdas;        ///< ascending, de-duplicated (to 1e-12)
-  double lambda_max_laplacian = 0.0;  ///< lambda_max(L) of the base graph
-  double lambda_top = 1.0;            ///< 1 + lambda_max(L_base): the largest lambda that occurs
+  double lambda_max_laplacian = 0.0;  ///< lambda_top - 1
+  /// 1 + lambda_max(L_base): the largest lambda that occurs (dense), or a certified upper bound on
+  /// it (sparse). Every verdict computed at lambda_top is therefore sound.
+  double lambda_top = 1.0;
+  double lambda_top_lower = 1.0;  ///< certified lower bound on lambda_top (= it when dense)
+  LambdaTopEnclosure enclosure;   ///< the sparse bounds and estimate (sparse only)
 };
 
-/// "base_graph_only", "exhaustive_subgraphs" or "interval_bound".
+/// "base_graph_only", "exhaustive_subgraphs", "interval_bound" or "sparse_interval_bound".
 std::string ModeSetMethodName(ModeSet::Method method);
+/// "dense_eigen" or "sparse_enclosure".
+std::string TopMethodName(ModeSet::TopMethod method);
 
 /// Collects the lambdas of every occurring graph. Links never fail when the model is Bernoulli with
 /// p >= 1 (or Gilbert–Elliott with p_good, p_bad >= 1); then only the base graph occurs. Otherwise
 /// every subset of alive links can occur: enumerated when |E| <= max_exhaustive_edges, else bounded
 /// by the interval [1, 1 + lambda_max(L_base)] (removing links never raises lambda_max), sampled at
 /// the endpoints, on a uniform grid of `interval_grid_points` and at the base eigenvalues.
+/// With more than `dense_max_agents` agents no eigenvalue is computed: lambda_top is enclosed by
+/// EncloseLambdaTop in O(N · degree) and the lambdas are the grid on [1, upper bound]
+/// (kSparseIntervalBound), whatever the link model.
 ModeSet CalcOccurringModes(const Topology& topology, const LinkModelSpec& link,
-                           int max_exhaustive_edges = 16, int interval_grid_points = 4001);
+                           int max_exhaustive_edges = 16, int interval_grid_points = 4001,
+                           int dense_max_agents = kDenseSpectrumMaxAgents);
 
 /// The largest mode spectral radius over a ModeSet, and where it occurs.
 struct ModeRadius {
@@ -105,21 +130,36 @@ struct GainSuggestion {
 std::optional<GainSuggestion> SuggestStableGains(const Gains& gains, double sigma_s,
                                                  const ModeSet& modes);
 
+/// The Jury verdict from an enclosure of lambda_top: the region shrinks as lambda_top grows, so
+/// the gains are stable if they pass at the upper bound, unstable if they fail at the lower bound,
+/// and undecided in between (only possible for the sparse enclosure).
+enum class JuryVerdict { kStable, kUnstable, kUndecided };
+JuryVerdict DecideJury(const Gains& gains, double sigma_s, const ModeSet& modes);
+/// "stable", "unstable" or "undecided".
+std::string JuryVerdictName(JuryVerdict verdict);
+
 /// All delay-free verdicts for one scenario.
 struct DelayFreeReport {
-  double lemma1_bound = 0.0;          ///< Lemma 1 bound on lambda_max(L) of the base graph
-  double lambda_max_laplacian = 0.0;  ///< exact lambda_max(L) of the base graph
+  double lemma1_bound = 0.0;  ///< Lemma 1 bound on lambda_max(L) of the base graph
+  /// lambda_max(L) of the base graph: exact (dense), or a certified upper bound (sparse; see
+  /// modes.top_method and modes.enclosure).
+  double lambda_max_laplacian = 0.0;
   bool theorem1_printed_holds = false;
   bool theorem1_corrected_holds = false;
   /// The corrected condition with the Lemma 1 estimate lambda_bar + 1 in place of lambda_top.
   bool theorem1_corrected_lemma1_holds = false;
-  bool jury_stable = false;
-  Interval jury_k2_interval;
+  bool jury_stable = false;  ///< jury_verdict == kStable
+  JuryVerdict jury_verdict = JuryVerdict::kUnstable;
+  Interval jury_k2_interval;  ///< at modes.lambda_top: every k2 inside is certified stable
+  /// At modes.lambda_top_lower: every k2 outside is certainly unstable (= jury_k2_interval when
+  /// dense).
+  Interval jury_k2_interval_outer;
   ModeSet modes;
   ModeRadius mode_radius;
   std::optional<GainSuggestion> suggestion;  ///< set only when !jury_stable
 };
 
-DelayFreeReport AnalyzeDelayFree(const SwarmSpec& spec, const Topology& topology);
+DelayFreeReport AnalyzeDelayFree(const SwarmSpec& spec, const Topology& topology,
+                                 int dense_max_agents = kDenseSpectrumMaxAgents);
 
 }  // namespace skein::core
