@@ -270,5 +270,28 @@ TEST(SpectralBoundTest, GateSaysUndecidedAndWhatToDo) {
   EXPECT_NE(bad.reason.find("a stable choice is"), std::string::npos) << bad.reason;
 }
 
+TEST(SpectralBoundTest, GateVerdictEqualsTheDenseJuryVerdictAtSmallN) {
+  // The gate first tries the O(N · degree) upper bound at every N; below the dense limit its
+  // verdict must still be the exact one, just inside and just outside the Jury boundary.
+  using K = TopologyGeneratorSpec::Kind;
+  const std::vector<Graph> graphs = {{"ring4", 4, Generated(4, K::kRing)},
+                                     {"ring9", 9, Generated(9, K::kRing)},
+                                     {"regular6_64", 64, Generated(64, K::kRandomRegular, 6)},
+                                     {"gnp50", 50, Random(50, 0.1, 11)},
+                                     {"star20", 20, Star(20)}};
+  for (const Graph& g : graphs) {
+    SCOPED_TRACE(g.name);
+    const double top = DenseShifted(g.n, g.edges).maxCoeff();
+    for (const double k1 : {0.01, 0.08}) {
+      const double hi = CalcJuryK2Interval(k1, kSigma, top).hi;
+      for (const double k2 : {hi * (1 - 1e-6), hi * (1 + 1e-6), 0.5 * hi, 2.0 * hi, kSigma * k1}) {
+        const DelayFreeVerdict v = CheckDelayFreeStability(SpecOn(g.n, g.edges, {k1, k2}));
+        EXPECT_EQ(v.stable, DenseStable({k1, k2}, top)) << k1 << " " << k2;
+        EXPECT_FALSE(v.undecided);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace skein::core

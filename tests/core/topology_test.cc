@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -176,6 +178,20 @@ TEST(TopologyTest, RejectsBadEdges) {
   EXPECT_THROW(Topology(3, {{0, 0}}), std::invalid_argument);
   EXPECT_THROW(Topology(3, {{0, 1}, {1, 0}}), std::invalid_argument);
   EXPECT_THROW(Topology(3, {{0, 3}}), std::invalid_argument);
+  // The first bad edge in list order is the one named, whatever its kind.
+  const auto message = [](std::vector<Edge> edges) {
+    try {
+      Topology(4, std::move(edges));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no throw");
+  };
+  EXPECT_EQ(message({{0, 1}, {2, 3}, {1, 0}, {2, 2}}), "Topology: duplicate edge 2");
+  EXPECT_EQ(message({{0, 1}, {2, 2}, {1, 0}}), "Topology: self-loop at edge 1");
+  EXPECT_EQ(message({{0, 1}, {5, 5}, {1, 0}}), "Topology: edge 1 names an agent outside [0, 4)");
+  EXPECT_EQ(message({{0, 1}, {1, 2}, {2, 1}, {1, 0}}), "Topology: duplicate edge 2");
+  EXPECT_EQ(message({{0, 1}, {1, 2}, {3, 2}, {2, 3}, {1, 0}}), "Topology: duplicate edge 3");
 }
 
 }  // namespace

@@ -8,10 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
 #include "skein/cli/app.h"
@@ -131,6 +134,36 @@ TEST_F(SimCommandTest, UnstableGainsExit3UnlessForced) {
   options_.force = true;
   EXPECT_EQ(RunSim(options_, out), cli::kExitOk);
   EXPECT_EQ(json::parse(out.str())["steps"], 50);
+}
+
+TEST_F(SimCommandTest, ForceSkipsTheGainCheckEntirely) {
+  // Unstable gains on the 4096-ring: without --force the gate logs its verdict and refuses; with
+  // --force nothing of the check runs, so its verdict is never logged (the log is captured).
+  std::ifstream in(SKEIN_CONFIG_DIR "/scale_ring_4096.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("k2: 0.13"), 8, "k2: 3.0");
+  fs::create_directories(dir_);
+  const std::string path = (dir_ / "unstable_4096.yaml").string();
+  std::ofstream(path) << text;
+  std::ostringstream log;
+  const auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>(
+      "capture", std::make_shared<spdlog::sinks::ostream_sink_st>(log)));
+  Parse({"--config", path, "--json", "--steps", "5", "--quiet"});
+  std::ostringstream out;
+  const int refused = RunSim(options_, out);
+  const std::string refused_log = log.str();
+  log.str("");
+  options_.force = true;
+  const int forced = RunSim(options_, out);
+  const std::string forced_log = log.str();
+  spdlog::set_default_logger(previous);
+  EXPECT_EQ(refused, cli::kExitUnstable);
+  EXPECT_NE(refused_log.find("not stable without delay"), std::string::npos) << refused_log;
+  EXPECT_EQ(forced, cli::kExitOk);
+  EXPECT_EQ(forced_log.find("stable"), std::string::npos) << forced_log;
+  EXPECT_NE(forced_log.find("gain check is skipped"), std::string::npos) << forced_log;
+  EXPECT_EQ(json::parse(out.str())["steps"], 5);
 }
 
 TEST_F(SimCommandTest, StepsMustBePositiveAndConfigIsRequired) {
