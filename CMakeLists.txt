@@ -334,7 +334,8 @@ endforeach()
 # --- Benchmarks (not part of ctest) -----------------------------------------------------------
 if(SKEIN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  add_executable(skein-bench tests/bench/simulator_bench.cc tests/bench/analysis_bench.cc)
+  add_executable(skein-bench tests/bench/simulator_bench.cc tests/bench/analysis_bench.cc
+    tests/bench/startup_bench.cc)
   target_link_libraries(skein-bench PRIVATE skein_core skein_config benchmark::benchmark_main
     skein_warnings)
   target_compile_definitions(skein-bench PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
