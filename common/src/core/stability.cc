@@ -229,7 +229,8 @@ DelayFreeReport AnalyzeDelayFree(const SwarmSpec& spec, const Topology& topology
                                  int dense_max_agents) {
   DelayFreeReport r;
   r.lemma1_bound = topology.CalcLemma1Bound();
-  r.modes = CalcOccurringModes(topology, spec.link, 16, 4001, dense_max_agents);
+  r.modes = CalcOccurringModes(topology, spec.link, kMaxExhaustiveEdges, kIntervalGridPoints,
+                               dense_max_agents);
   r.lambda_max_laplacian = r.modes.lambda_max_laplacian;
   r.theorem1_printed_holds = CheckTheorem1Printed(spec.gains, spec.sigma_s, r.lemma1_bound);
   r.theorem1_corrected_holds = CheckTheorem1Corrected(spec.gains, spec.sigma_s, r.modes.lambda_top);

@@ -65,6 +65,10 @@ bool CheckJury(const Gains& gains, double sigma_s, double lambda_top);
 /// (skein/core/spectral_bound.h).
 inline constexpr int kDenseSpectrumMaxAgents = 256;
 
+/// CalcOccurringModes' defaults: subgraphs enumerated up to this many edges; grid points otherwise.
+inline constexpr int kMaxExhaustiveEdges = 16;
+inline constexpr int kIntervalGridPoints = 4001;
+
 /// The eigenvalues lambda of I + L over every graph that the link model can produce.
 struct ModeSet {
   enum class Method {
@@ -105,7 +109,8 @@ std::string TopMethodName(ModeSet::TopMethod method);
 /// EncloseLambdaTop in O(N · degree) and the lambdas are the grid on [1, upper bound]
 /// (kSparseIntervalBound), whatever the link model.
 ModeSet CalcOccurringModes(const Topology& topology, const LinkModelSpec& link,
-                           int max_exhaustive_edges = 16, int interval_grid_points = 4001,
+                           int max_exhaustive_edges = kMaxExhaustiveEdges,
+                           int interval_grid_points = kIntervalGridPoints,
                            int dense_max_agents = kDenseSpectrumMaxAgents);
 
 /// The largest mode spectral radius over a ModeSet, and where it occurs.
