@@ -2,8 +2,14 @@
 // per-host override file (--host-config: id, interface, discovery server).
 #include "agent/agent_options.h"
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
 #include <gtest/gtest.h>
 
+#include "agent/agent_node.h"
 #include "skein/config/host.h"
 #include "skein/config/load.h"
 #include "skein/dds/participant.h"
@@ -223,6 +229,28 @@ TEST(HostConfigTest, InterfaceWhitelistOfARealParticipant) {
   EXPECT_NO_THROW(dds::Participant(s, "skein_host_test"));
   s.udp_interface = "skeinnone0";
   EXPECT_THROW(dds::Participant(s, "skein_host_test"), std::runtime_error);
+}
+
+TEST(AgentOptionsTest, CheckOnlyStopsBeforeDdsAndForceSkipsTheGainCheck) {
+  // --check-only returns after the start-up checks (no participant: this test has no DDS), with
+  // the gate's exit code for unstable gains unless --force skips the gate.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "skein_agent_check_only";
+  std::filesystem::create_directories(dir);
+  std::ifstream in(SKEIN_CONFIG_DIR "/scale_ring_4096.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("k2: 0.13"), 8, "k2: 3.0");
+  const std::string unstable = (dir / "unstable.yaml").string();
+  std::ofstream(unstable) << text;
+  AgentOptions o =
+      Parse({"--config", SKEIN_CONFIG_DIR "/scale_ring_4096.yaml", "--id", "7", "--check-only"});
+  EXPECT_TRUE(o.check_only);
+  EXPECT_EQ(RunAgent(o), cli::kExitOk);
+  o.config_path = unstable;
+  EXPECT_EQ(RunAgent(o), cli::kExitUnstable);
+  o.force = true;
+  EXPECT_EQ(RunAgent(o), cli::kExitOk);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
