@@ -237,13 +237,13 @@ TEST(AgentOptionsTest, CheckOnlyStopsBeforeDdsAndForceSkipsTheGainCheck) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / "skein_agent_check_only";
   std::filesystem::create_directories(dir);
-  std::ifstream in(SKEIN_CONFIG_DIR "/scale_ring_4096.yaml");
+  const std::string ring = SKEIN_CONFIG_DIR "/scale_ring_4096.yaml";
+  std::ifstream in(ring);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   text.replace(text.find("k2: 0.13"), 8, "k2: 3.0");
   const std::string unstable = (dir / "unstable.yaml").string();
   std::ofstream(unstable) << text;
-  AgentOptions o =
-      Parse({"--config", SKEIN_CONFIG_DIR "/scale_ring_4096.yaml", "--id", "7", "--check-only"});
+  AgentOptions o = Parse({"--config", ring, "--id", "7", "--check-only"});
   EXPECT_TRUE(o.check_only);
   EXPECT_EQ(RunAgent(o), cli::kExitOk);
   o.config_path = unstable;
