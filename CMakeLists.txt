@@ -65,6 +65,7 @@ add_library(skein_core
   common/src/core/gain_gate.cc
   common/src/core/worker_pool.cc
   common/src/core/draw_kernels.cc
+  common/src/core/spectral_bound.cc
 )
 target_include_directories(skein_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/common/include>
   $<INSTALL_INTERFACE:include>)
@@ -165,6 +166,7 @@ set(SKEIN_TEST_SOURCES
   tests/core/simulator_test.cc
   tests/core/error_system_test.cc
   tests/core/stability_test.cc
+  tests/core/spectral_bound_test.cc
   tests/core/delay_margin_test.cc
   tests/core/mean_square_test.cc
   tests/core/mean_square_ring_test.cc
@@ -336,7 +338,8 @@ endforeach()
 # --- Benchmarks (not part of ctest) -----------------------------------------------------------
 if(SKEIN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  add_executable(skein-bench tests/bench/simulator_bench.cc tests/bench/analysis_bench.cc)
+  add_executable(skein-bench tests/bench/simulator_bench.cc tests/bench/analysis_bench.cc
+    tests/bench/startup_bench.cc)
   target_link_libraries(skein-bench PRIVATE skein_core skein_config benchmark::benchmark_main
     skein_warnings)
   target_compile_definitions(skein-bench PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
