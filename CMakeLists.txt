@@ -124,7 +124,8 @@ function(skein_process exe lib main)
   target_link_libraries(${exe} PRIVATE ${lib} skein_warnings)
 endfunction()
 skein_process(skein-agent skein_agent_lib agent/main.cc agent/agent_options.cc
-  agent/sample_acceptance.cc agent/neighbour_table.cc agent/agent_core.cc agent/agent_node.cc)
+  agent/sample_acceptance.cc agent/neighbour_table.cc agent/agent_core.cc agent/agent_node.cc
+  agent/realization_gate.cc)
 skein_process(skein-netem skein_netem_lib netem/main.cc netem/netem_options.cc
   netem/reconfiguration.cc netem/link_sequencer.cc netem/relay_schedule.cc netem/netem_node.cc)
 find_package(SQLite3 REQUIRED)
@@ -193,7 +194,8 @@ skein_gtest(skein_dds_tests LIBS skein_dds SOURCES tests/dds/unit/dds_wiring_tes
   tests/dds/unit/discovery_stall_test.cc)
 skein_gtest(skein_agent_tests LIBS skein_agent_lib SOURCES tests/agent/sample_acceptance_test.cc
   tests/agent/neighbour_table_test.cc tests/agent/agent_core_test.cc
-  tests/agent/agent_options_test.cc)
+  tests/agent/agent_options_test.cc
+  tests/agent/realization_gate_test.cc)
 skein_gtest(skein_netem_tests LIBS skein_netem_lib SOURCES tests/netem/reconfiguration_test.cc
   tests/netem/link_sequencer_test.cc tests/netem/relay_schedule_test.cc)
 skein_gtest(skein_ground_tests LIBS skein_ground_lib SOURCES tests/ground/recorder_test.cc

@@ -6,6 +6,7 @@
 
 #include "agent/rejoin.h"
 #include "skein/cli/clock.h"
+#include "skein/config/netem_change.h"
 #include "skein/dds/participant.h"
 
 namespace skein::agent {
@@ -21,7 +22,8 @@ AgentCore::AgentCore(const core::SwarmSpec& spec, int id)
     : spec_(spec),
       controller_(spec, id - 1),
       table_(controller_.topology(), id - 1, MakeAgeingRule(spec)),
-      rejection_log_(core::kNumSampleVerdicts) {
+      rejection_log_(core::kNumSampleVerdicts),
+      status_log_(kNumStatusVerdicts) {
   ctx_.self_id = id;
   ctx_.topology = &controller_.topology();
   ctx_.limits = core::SampleLimitsFor(spec);
@@ -45,7 +47,50 @@ void AgentCore::OfferRelayed(std::string_view writer, const dds::RelayedSample& 
   const core::SampleVerdict v = CheckRelayedSample(ctx_, writer, s, step(), 1);
   Count(v, s.src);
   if (v == core::SampleVerdict::kAccepted) {
+    ++counters_.delivered;
     table_.Offer(s.src - 1, s.state_step, s.source_time_ns, s.state);
+  }
+}
+
+void AgentCore::UseRealization() {
+  // A runtime change may raise netem's delays up to kMaxChangeTauSteps (the table then ages out
+  // what exceeds t_m); a state is held at most that long, and a draw may arrive a few periods
+  // after its state.
+  constexpr int kSpareSteps = 8;
+  const int history = config::kMaxChangeTauSteps + kSpareSteps;
+  gate_.emplace(controller_.topology(), id() - 1, history, config::kMaxChangeTauSteps,
+                cli::SecondsToNs(spec_.sigma_s));
+  released_.reserve(static_cast<std::size_t>(table_.degree()) *
+                    static_cast<std::size_t>(history + 2));
+}
+
+StatusVerdict AgentCore::OfferLinkStatus(std::string_view writer, const dds::LinkStatusReport& s) {
+  const StatusVerdict v = gate_->OfferStatus(writer, s);
+  const auto k = static_cast<std::size_t>(v);
+  ++counters_.statuses[k];
+  if (v != StatusVerdict::kAccepted && v != StatusVerdict::kDuplicate) {
+    cli::LogThrottled(status_log_[k], cli::LogLevel::warn,
+                      "refused a link status of step {} from '{}': {} ({} of this kind so far)",
+                      s.step, writer, StatusVerdictName(v), counters_.statuses[k]);
+  }
+  return v;
+}
+
+void AgentCore::OfferRealizedPeer(std::string_view writer, const dds::StateReport& s) {
+  const std::optional<core::SampleVerdict> v = CheckPeerState(ctx_, writer, s, step(), 1);
+  if (!v) return;
+  Count(*v, s.agent_id);
+  if (*v == core::SampleVerdict::kAccepted) {
+    gate_->OfferState(s.agent_id - 1, s.step, s.source_time_ns, s.state);
+  }
+}
+
+void AgentCore::ReleaseRealized(std::int64_t now_rt_ns) {
+  released_.clear();
+  gate_->ReleaseDue(now_rt_ns, &released_);
+  for (const ReleasedState& r : released_) {
+    ++counters_.delivered;
+    table_.Offer(r.j, r.step, r.source_time_ns, r.state);
   }
 }
 

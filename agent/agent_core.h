@@ -4,12 +4,15 @@
 /// (realtime) or complete (lockstep), the control step (core::AgentController, paper Eq. 12/21),
 /// the state to publish, and the counters. The process shell (agent_node.h) only moves samples.
 
+#include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string_view>
 #include <vector>
 
 #include "agent/neighbour_table.h"
+#include "agent/realization_gate.h"
 #include "agent/sample_acceptance.h"
 #include "skein/cli/clock.h"
 #include "skein/cli/log.h"
@@ -26,6 +29,10 @@ struct AgentCounters {
   std::uint64_t stale_drops = 0;               ///< held samples that aged past t_m (realtime)
   std::uint64_t link_changes = 0;              ///< steps whose set of usable neighbours changed
   std::vector<std::uint64_t> neighbour_steps;  ///< per agent (0-based): steps its sample was used
+  /// Neighbour samples delivered (accepted relayed samples, or states the realization released).
+  std::uint64_t delivered = 0;
+  /// --relay realization: netem's link statuses by verdict (StatusVerdict).
+  std::array<std::uint64_t, kNumStatusVerdicts> statuses{};
 };
 
 class AgentCore {
@@ -48,6 +55,19 @@ class AgentCore {
   void OfferPeer(std::string_view writer, const dds::StateReport& s);
   /// Step k = step(), due at `due_rt_ns` (CLOCK_REALTIME of the step's nominal instant).
   core::AgentStepResult TickRealtime(std::int64_t due_rt_ns);
+
+  // ---- realtime, --relay realization: neighbours' own states, netem's draws applied here ------
+  /// From now on neighbours' states offered with OfferRealizedPeer pass a RealizationGate.
+  void UseRealization();
+  bool realization() const { return gate_.has_value(); }
+  /// netem's link draws of one step (skein/link_status); a refusal is counted and logged.
+  StatusVerdict OfferLinkStatus(std::string_view writer, const dds::LinkStatusReport& s);
+  /// A neighbour's own state (checked like OfferPeer), held until its link's draw releases it.
+  void OfferRealizedPeer(std::string_view writer, const dds::StateReport& s);
+  /// Moves the held states whose hold ended by `now_rt_ns` into the neighbour table.
+  void ReleaseRealized(std::int64_t now_rt_ns);
+  /// The gate (UseRealization), for its counters.
+  const RealizationGate* gate() const { return gate_ ? &*gate_ : nullptr; }
 
   // ---- realtime rejoin (agent/rejoin.h): started after the mission's start ----------------------
   /// Goes on from step k (samples offered from now on are judged against it), with the mission's
@@ -89,8 +109,11 @@ class AgentCore {
   std::map<std::int64_t, Pending> lockstep_pending_;
   std::vector<core::NeighbourSample> lockstep_used_;
   AgentCounters counters_;
+  std::optional<RealizationGate> gate_;
+  std::vector<ReleasedState> released_;
   std::vector<int> last_neighbours_, neighbours_scratch_;
   std::vector<cli::LogThrottle> rejection_log_;  // per verdict
+  std::vector<cli::LogThrottle> status_log_;     // per StatusVerdict
   cli::LogThrottle link_log_{1, cli::kNsPerS};   // one line a second
 };
 

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 #include "agent/agent_core.h"
 #include "agent/rejoin.h"
@@ -29,6 +31,7 @@ namespace {
 using StateWriter = dds::Writer<msg::AgentStatePubSubType, msg::AgentState>;
 using SampleReader = dds::Reader<msg::LinkSamplePubSubType, msg::LinkSample>;
 using ClockReader = dds::Reader<msg::ClockTickPubSubType, msg::ClockTick>;
+using StatusReader = dds::Reader<msg::LinkStatusPubSubType, msg::LinkStatus>;
 
 constexpr double kRepublishPeriodS = 0.2;      // lockstep: keep our state visible while waiting
 constexpr double kLockstepLingerS = 5.0;       // after the last step, until netem says finished
@@ -52,10 +55,21 @@ class AgentNode::Impl {
                    dds::MakeWriterQos(settings, dds::TopicKind::kState, timing_)),
         mission_in_(participant_, dds::kMissionTopic,
                     dds::MakeReaderQos(settings, dds::TopicKind::kMission, timing_)) {
-    if (opt.no_netem) {
+    const bool realization = realtime_ && opt.relay == RelayMode::kRealization;
+    if (opt.no_netem || realization) {
       states_in_.emplace(participant_, NeighbourIds(),
                          dds::MakeReaderQos(settings, dds::TopicKind::kState, timing_));
-    } else {
+    }
+    if (realization) {
+      try {
+        status_in_.emplace(participant_, dds::kLinkStatusTopic,
+                           dds::MakeReaderQos(settings, dds::TopicKind::kLinkStatus, timing_));
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(std::string(e.what()) +
+                                 " (--relay realization reads it: with DDS Security, the "
+                                 "permissions must allow it; re-run skein-pki)");
+      }
+    } else if (!opt.no_netem) {
       samples_in_.emplace(
           participant_, dds::kLinkSampleTopic,
           dds::MakeReaderQos(settings, dds::TopicKind::kLinkSample, timing_),
@@ -72,12 +86,15 @@ class AgentNode::Impl {
     recover_stalls_ = recover_stalls;
     spdlog::info("starting: N = {}, sigma = {} s, tau_m = {}, mode {}, {}", spec_.num_agents,
                  spec_.sigma_s, spec_.tau_m(), cli::ModeName(opt_.mode),
-                 opt_.no_netem ? "direct (no netem)" : "via netem");
+                 opt_.no_netem ? "direct (no netem)"
+                 : status_in_  ? "via netem's link draws (--relay realization)"
+                               : "via netem");
     const std::optional<dds::MissionInfo> mission = dds::WaitForMission(
         mission_in_, &spec_, opt_.mission_timeout_s, recover_stalls_ ? &participant_ : nullptr);
     if (!mission) return cli::StopRequested() ? cli::kExitOk : cli::kExitFailure;
     mission_ = *mission;
     core_.emplace(spec_, opt_.id);
+    if (status_in_) core_->UseRealization();
     WaitForStateReaders();
     const int code = realtime_ ? RunRealtime() : RunLockstep();
     if (!state_out_.WaitForAcknowledgments(kAckTimeout)) {
@@ -195,7 +212,16 @@ class AgentNode::Impl {
 
   // ---- realtime: tick on our own clock; use the freshest young-enough sample per neighbour ----
   void Absorb() {
-    if (samples_in_) {
+    if (status_in_) {
+      // The draws first: a state whose draw is here is released in this same call.
+      status_in_->TakeEach([&](const dds::Received<msg::LinkStatus>& r) {
+        core_->OfferLinkStatus(r.writer, dds::FromMsg(r.data));
+      });
+      states_in_->TakeEach([&](const dds::Received<msg::AgentState>& r) {
+        core_->OfferRealizedPeer(r.writer, dds::FromMsg(r.data));
+      });
+      core_->ReleaseRealized(cli::NowRealtimeNs());
+    } else if (samples_in_) {
       samples_in_->TakeEach([&](const dds::Received<msg::LinkSample>& r) {
         core_->OfferRelayed(r.writer, dds::FromMsg(r.data));
       });
@@ -208,7 +234,8 @@ class AgentNode::Impl {
 
   int RunRealtime() {
     // Only this thread: the DDS threads, created with the participant, keep the normal policy.
-    if (!cli::UseRealtimePriority("control loop", opt_.rt_priority)) return cli::kExitUsage;
+    cli::UseRealtimePriority("control loop",
+                             opt_.rt_priority);  // refused: a warning, not a failure
     // Step k is due at start_time + k sigma; map that realtime epoch to the monotonic clock once.
     const std::int64_t start_mono =
         mission_.start_time_ns - (cli::NowRealtimeNs() - cli::NowMonotonicNs());
@@ -346,8 +373,21 @@ class AgentNode::Impl {
                         {"writes_refused", state_out_.refused()},
                         {"deadline_misses", deadline_misses()},
                         {"link_changes", c.link_changes},
+                        {"delivered", c.delivered},
+                        {"relay", status_in_      ? "realization"
+                                  : opt_.no_netem ? "direct"
+                                                  : "samples"},
                         {"neighbour_steps", used}};
     if (!aborted_.empty()) s["aborted"] = aborted_;
+    if (const RealizationGate* g = core_->gate()) {
+      nlohmann::json statuses = nlohmann::json::object();
+      for (int k = 0; k < kNumStatusVerdicts; ++k) {
+        statuses[StatusVerdictName(static_cast<StatusVerdict>(k))] = c.statuses[k];
+      }
+      s["link_statuses"] = statuses;
+      s["link_down_drops"] = g->link_down_drops();
+      s["unrealized_drops"] = g->unrealized_drops();
+    }
     if (realtime_) {
       s["ticks"] = lateness_.count();
       s["jitter_p50_us"] = lateness_.Percentile(0.5) / 1e3;
@@ -370,6 +410,7 @@ class AgentNode::Impl {
   std::optional<SampleReader> samples_in_;
   std::optional<dds::StateReaders> states_in_;
   std::optional<ClockReader> clock_in_;
+  std::optional<StatusReader> status_in_;  // realtime --relay realization
   dds::MissionInfo mission_;
   std::optional<AgentCore> core_;
   dds::StateReport last_;

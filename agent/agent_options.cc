@@ -14,6 +14,17 @@ void AddAgentOptions(CLI::App& app, AgentOptions* o) {
   cli::AddModeOption(app, &o->mode);
   app.add_flag("--no-netem", o->no_netem,
                "realtime: read peers' states directly (the real network is the delay)");
+  app.add_option_function<std::string>(
+         "--relay",
+         [o](const std::string& v) {
+           o->relay = v == "realization" ? RelayMode::kRealization : RelayMode::kSamples;
+         },
+         "realtime via netem: 'samples' (netem relays each neighbour sample) or 'realization' "
+         "(netem publishes each step's link draws and this agent applies them to its neighbours' "
+         "own states: the same failures and delays, with far fewer DDS samples)")
+      ->check(CLI::IsMember({"samples", "realization"}).description(""))
+      ->type_name("samples|realization")
+      ->default_str("samples");
   app.add_option("--mission-timeout", o->mission_timeout_s, "seconds to wait for the mission")
       ->capture_default_str()
       ->check(cli::Positive());
@@ -63,6 +74,9 @@ void CheckAgentOptions(const AgentOptions& o, const core::SwarmSpec& spec) {
   }
   const bool realtime = o.mode == cli::RunMode::kRealtime;
   if (o.no_netem && !realtime) throw cli::UsageError("--no-netem needs --mode realtime");
+  if (o.relay == RelayMode::kRealization && (!realtime || o.no_netem)) {
+    throw cli::UsageError("--relay realization needs --mode realtime, without --no-netem");
+  }
   if (realtime && spec.delays.t_m_s < spec.sigma_s) {
     throw cli::UsageError(
         "realtime needs t_m >= sigma (a neighbour's newest sample is one period old)");

@@ -14,6 +14,11 @@
 
 namespace skein::agent {
 
+/// How a realtime agent gets its neighbours' samples through netem: netem relays each one
+/// (skein/link_sample), or netem publishes each step's link draws (skein/link_status) and the agent
+/// applies them to the neighbours' own states (agent/realization_gate.h).
+enum class RelayMode { kSamples, kRealization };
+
 struct AgentOptions {
   std::string config_path;
   std::string host_config_path;  ///< --host-config: the per-host file (skein/config/host.h)
@@ -26,6 +31,8 @@ struct AgentOptions {
   int rt_priority = 0;              ///< realtime: SCHED_FIFO priority of the control loop
   bool force = false;               ///< run even with gains that are not delay-free stable
   std::string stats_json;
+  /// realtime via netem: --relay samples | realization
+  RelayMode relay = RelayMode::kSamples;
   /// lockstep: give up (exit 1) when netem, the clock, shows no sign of life this long [s];
   /// nullopt: DefaultNetemTimeoutS(the QoS lease)
   std::optional<double> netem_timeout_s;
@@ -43,7 +50,8 @@ void ApplyHostId(const config::HostConfig& host, AgentOptions* options);
 /// @throws cli::UsageError unless the result is in [0, 0.5).
 double ResolveTickPhase(const std::string& text, int id, int n);
 
-/// Checks what the options say against the scenario (id in 1..N, --no-netem only in realtime,
+/// Checks what the options say against the scenario (id in 1..N, --no-netem and --relay
+/// realization only in realtime and not together,
 /// realtime needs t_m >= sigma, the tick phase). @throws cli::UsageError.
 void CheckAgentOptions(const AgentOptions& options, const core::SwarmSpec& spec);
 

@@ -267,7 +267,7 @@ class NetemNode::Impl {
 
   void PublishLinkStatus(const core::NetworkRealization& r) {
     dds::MakeLinkStatus(sequencer_.topology(), r, &status_msg_);
-    status_out_.Write(status_msg_);
+    if (status_out_.Write(status_msg_)) ++statuses_published_;
   }
 
   // ---- lockstep --------------------------------------------------------------------------------
@@ -398,12 +398,23 @@ class NetemNode::Impl {
 
   // ---- realtime --------------------------------------------------------------------------------
   int RunRealtime() {
-    if (!cli::UseRealtimePriority("relay loop", opt_.rt_priority)) return cli::kExitUsage;
+    cli::UseRealtimePriority("relay loop", opt_.rt_priority);  // refused: a warning, not a failure
+    if (opt_.relay_realization) {
+      spdlog::info(
+          "--relay realization: publishing each step's link draws on {}; the agents apply them",
+          dds::kLinkStatusTopic);
+    }
     // Before step 0 is drawn: the agents' sample readers and the recorder's link reader, at most
     // until the mission starts.
     const int n = network_.spec.num_agents;
-    cli::PollUntil([&] { return sample_out_.matched() >= n && status_out_.matched() >= 1; },
-                   cli::NowMonotonicNs() + (mission_.start_time_ns - cli::NowRealtimeNs()));
+    // --relay realization: the agents read the link status (and the recorder does).
+    const bool realization = opt_.relay_realization;
+    cli::PollUntil(
+        [&] {
+          return realization ? status_out_.matched() >= n + 1
+                             : sample_out_.matched() >= n && status_out_.matched() >= 1;
+        },
+        cli::NowMonotonicNs() + (mission_.start_time_ns - cli::NowRealtimeNs()));
     const std::int64_t period = cli::SecondsToNs(network_.spec.sigma_s);
     const std::int64_t end_rt =
         mission_.start_time_ns + (mission_.num_steps + network_.spec.tau_m() + 4) * period;
@@ -459,6 +470,7 @@ class NetemNode::Impl {
                                   opt_.continuous_delay, network_.spec.seed, network_.spec.tau_m()};
       for (const auto& [j, s] : fresh_) {
         draw_to(s);
+        if (realization) continue;  // the agents apply the draws themselves
         if (s < first_draw || s < next_draw - kDrawnSteps) continue;  // draws gone
         if (!liveness_->live()[static_cast<std::size_t>(j)]) continue;
         core::AgentState state;
@@ -525,6 +537,8 @@ class NetemNode::Impl {
                              {"links", last_config_->links.size()}};
     }
     if (realtime_) {
+      s["relay"] = opt_.relay_realization ? "realization" : "samples";
+      s["link_statuses"] = statuses_published_;
       s["hold_lateness_p50_us"] = hold_lateness_.Percentile(0.5) / 1e3;
       s["hold_lateness_p99_us"] = hold_lateness_.Percentile(0.99) / 1e3;
     }
@@ -561,6 +575,7 @@ class NetemNode::Impl {
   std::array<std::uint64_t, kNumChangeRejections> change_rejections_{};
   std::vector<int> presumed_dead_, revived_;  // realtime, ids in order
   std::string abort_reason_;                  // lockstep: non-empty once aborted
+  std::uint64_t statuses_published_ = 0;
   std::uint64_t relayed_ = 0, dropped_over_t_m_ = 0, changes_applied_ = 0, changes_rejected_ = 0;
   std::int64_t steps_done_ = 0;
   double throughput_ = 0.0;
@@ -576,6 +591,11 @@ int NetemNode::Run(bool recover_stalls) { return impl_->Run(recover_stalls); }
 int RunNetem(const NetemOptions& options) {
   cli::SetLogName("netem");
   if (options.config_path.empty()) throw cli::UsageError("--config is required");
+  if (options.relay_realization &&
+      (options.mode != cli::RunMode::kRealtime || options.continuous_delay)) {
+    // The link status carries whole-step delays; lockstep relays samples (netem is the clock).
+    throw cli::UsageError("--relay realization needs --mode realtime, without --continuous-delay");
+  }
   const core::SwarmSpec spec = config::LoadSwarmSpec(options.config_path);
   const cli::LoadedDds dds = cli::LoadDds(options.dds);
   cli::InstallStopHandlers();

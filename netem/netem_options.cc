@@ -8,6 +8,14 @@ void AddNetemOptions(CLI::App& app, NetemOptions* o) {
   cli::AddModeOption(app, &o->mode);
   app.add_flag("--continuous-delay", o->continuous_delay,
                "realtime: delays uniform in [0, t_m] seconds, not whole steps");
+  app.add_option_function<std::string>(
+         "--relay", [o](const std::string& v) { o->relay_realization = v == "realization"; },
+         "realtime: 'samples' (relay every neighbour sample on skein/link_sample, held for its "
+         "delay) or 'realization' (publish only each step's link draws on skein/link_status; the "
+         "agents, run with --relay realization, apply them to each other's states)")
+      ->check(CLI::IsMember({"samples", "realization"}).description(""))
+      ->type_name("samples|realization")
+      ->default_str("samples");
   app.add_option("--startup-timeout", o->startup_timeout_s,
                  "seconds to wait for the mission and every agent")
       ->capture_default_str()

@@ -20,6 +20,9 @@ struct NetemOptions {
   double dead_after_s = 1.0;        ///< realtime: an agent silent this long is declared dead
   int rt_priority = 0;              ///< realtime: SCHED_FIFO priority of the relay loop
   std::string stats_json;
+  /// realtime: publish only each step's link draws (skein/link_status), which the agents (run
+  /// with --relay realization) apply to each other's states, instead of relaying every sample
+  bool relay_realization = false;
 };
 
 /// `skein-netem set CHANGE`: publish a runtime change to the running netem.

@@ -33,16 +33,20 @@ def shared_options(config, qos, domain=None):
     return argv + (["--domain", str(domain)] if domain is not None else [])
 
 
-def netem_argv(build, shared, mode, stats_json, rt_priority=0):
+def netem_argv(build, shared, mode, stats_json, rt_priority=0, relay="samples"):
     argv = [binary(build, "netem"), *shared, "--mode", mode, "--stats-json", stats_json]
+    if relay != "samples":
+        argv += ["--relay", relay]
     return argv + (["--rt-priority", str(rt_priority)] if rt_priority else [])
 
 
 def agent_argv(build, shared, agent_id, mode, stats_json, no_netem=False, spread_ticks=False, rt_priority=0,
-               extra=()):
+               extra=(), relay="samples"):
     argv = [binary(build, "agent"), *shared, "--id", str(agent_id), "--mode", mode, "--stats-json", stats_json]
     if no_netem:
         argv.append("--no-netem")
+    if relay != "samples":
+        argv += ["--relay", relay]
     if spread_ticks:
         argv += ["--tick-phase", "spread"]
     if rt_priority:

@@ -54,6 +54,7 @@ class SwarmOptions:
     timeout_s: float = 600.0            # 0: none
     spread_ticks: bool = False          # realtime only: skein-agent --tick-phase spread
     rt_priority: int = 0                # realtime only: SCHED_FIFO priority of the loop threads
+    relay: str = "samples"              # realtime via netem: samples | realization (--relay)
     extra_agent_args: Sequence[str] = ()
     linger_s: float = LINGER_S
     grace_s: float = DEFAULT_GRACE_S
@@ -203,11 +204,13 @@ def swarm_commands(options, scenario, layout):
     n = scenario.num_agents
     out = {}
     if not options.no_netem:
-        out[NETEM] = (commands.netem_argv(options.build, shared, options.mode, layout.netem_stats, rt), None)
+        out[NETEM] = (commands.netem_argv(options.build, shared, options.mode, layout.netem_stats, rt,
+                                          relay=options.relay if realtime else "samples"), None)
     for i in range(1, n + 1):
         out[agent_name(i)] = (commands.agent_argv(
             options.build, shared, i, options.mode, layout.agent_stats(i), no_netem=options.no_netem,
-            spread_ticks=options.spread_ticks and realtime, rt_priority=rt, extra=options.extra_agent_args), None)
+            spread_ticks=options.spread_ticks and realtime, rt_priority=rt, extra=options.extra_agent_args,
+            relay=options.relay if realtime and not options.no_netem else "samples"), None)
     crazyflies = os.path.abspath(options.crazyflies) if options.crazyflies else None
     if options.cfsim:
         out[CFSIM] = (commands.cfsim_argv(options.build, fleet.load_simulated_fleet(crazyflies),

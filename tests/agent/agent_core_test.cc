@@ -5,14 +5,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <deque>
 #include <limits>
+#include <random>
 
 #include "skein/config/load.h"
 #include "skein/core/link_relay.h"
 #include "skein/core/simulator.h"
 #include "skein/dds/convert.h"
 #include "skein/dds/participant.h"
+#include "skeinPubSubTypes.h"
 
 namespace skein::agent {
 namespace {
@@ -154,6 +158,104 @@ TEST(AgentCoreRealtimeTest, TickUsesYoungSamplesAndDropsOldOnes) {
   EXPECT_EQ(core.TickRealtime(start + 3 * sigma).neighbours_used, 1);  // 3's is 3 steps old
   EXPECT_EQ(core.counters().stale_drops, 1u);
   EXPECT_EQ(core.step(), 4);
+}
+
+// --relay realization against the relay of samples: the same neighbour states, the same draws and
+// the same clock give the same control, bit for bit. The relay side is built here as netem's hold
+// defines it (a state of step s from j, if link j-i is alive at s, is released at its source time
+// + delay_ji(s) sigma, for use at s + delay).
+TEST(AgentCoreRealtimeTest, RealizationEqualsTheRelayOfSamples) {
+  core::SwarmSpec spec = Paper(400);  // ring of 4, sigma 0.2 s, tau_m 2
+  const core::Topology topo(spec.num_agents, spec.edges);
+  AgentCore relayed(spec, 2), realized(spec, 2);
+  realized.UseRealization();
+  const std::int64_t start = 5'000'000'000, sigma = 200'000'000;
+  std::mt19937_64 rng(3);
+  core::NetworkRealization r;
+  r.link_alive.resize(static_cast<std::size_t>(topo.num_edges()));
+  r.internal_delay.resize(4);
+  r.channel_delay.resize(2 * static_cast<std::size_t>(topo.num_edges()));
+  msg::LinkStatus wire;
+  struct Relay {
+    std::int64_t due;
+    dds::RelayedSample s;
+  };
+  std::vector<Relay> in_flight;
+  for (std::int64_t k = 0; k < spec.steps; ++k) {
+    const std::int64_t due = start + k * sigma;
+    // Neighbours 1 and 3 publish their state of step k + 1 at tick k, 0..3 ms late.
+    const std::int64_t s = k + 1;
+    r.step = s;
+    for (auto& a : r.link_alive) a = rng() % 10 < 7;
+    for (auto& d : r.channel_delay) d = static_cast<int>(rng() % 3);
+    dds::MakeLinkStatus(topo, r, &wire);
+    for (const int src : {1, 3}) {
+      dds::StateReport st;
+      st.agent_id = src;
+      st.step = s;
+      st.state = {{std::sin(0.1 * static_cast<double>(s) + src), 0.5 * src, 0},
+                  {0.01 * static_cast<double>(k), 0, 0}};
+      st.source_time_ns = due + static_cast<std::int64_t>(rng() % 3'000'000);
+      st.flags = dds::kStateRunning;
+      realized.OfferRealizedPeer(dds::AgentParticipantName(src), st);
+      // An impostor's state claiming the same neighbour is refused (the writer is not agent src).
+      dds::StateReport lie = st;
+      lie.state.pos[0] += 1.0;
+      realized.OfferRealizedPeer(dds::AgentParticipantName(4), lie);
+      const int e = [&] {
+        for (int x = 0; x < topo.degree(1); ++x) {
+          if (topo.neighbours_begin(1)[x] == src - 1) return topo.neighbour_edges_begin(1)[x];
+        }
+        return -1;
+      }();
+      if (!r.link_alive[static_cast<std::size_t>(e)]) continue;
+      const int d = r.channel_delay[core::Topology::ChannelId(e, src - 1, 1)];
+      dds::RelayedSample rs;
+      rs.src = rs.state_id = src;
+      rs.dst = 2;
+      rs.for_step = s + d;
+      rs.delay_steps = d;
+      rs.delay_s = d * 0.2;
+      rs.state_step = s;
+      rs.state = st.state;
+      rs.source_time_ns = st.source_time_ns;
+      in_flight.push_back({st.source_time_ns + d * sigma, rs});
+    }
+    // The draws arrive after the states half the time.
+    if (rng() % 2 == 0) {
+      realized.OfferLinkStatus(dds::kNetemParticipantName, dds::FromMsg(wire));
+    } else {
+      realized.OfferLinkStatus(dds::AgentParticipantName(3), dds::FromMsg(wire));  // refused
+      realized.OfferLinkStatus(dds::kNetemParticipantName, dds::FromMsg(wire));
+    }
+    // Tick k + 1, woken 0.5 ms late: what is due by then is used.
+    const std::int64_t next = due + sigma;
+    const std::int64_t now = next + 500'000;
+    std::sort(in_flight.begin(), in_flight.end(),
+              [](const Relay& a, const Relay& b) { return a.due < b.due; });
+    while (!in_flight.empty() && in_flight.front().due <= now) {
+      relayed.OfferRelayed(dds::kNetemParticipantName, in_flight.front().s);
+      in_flight.erase(in_flight.begin());
+    }
+    realized.ReleaseRealized(now);
+    if (k == 0) {  // step 0 first, with nothing
+      relayed.TickRealtime(due);
+      realized.TickRealtime(due);
+    }
+    const core::AgentStepResult a = relayed.TickRealtime(next);
+    const core::AgentStepResult b = realized.TickRealtime(next);
+    ASSERT_EQ(a.neighbours_used, b.neighbours_used) << "step " << k + 1;
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_EQ(a.next.pos[c], b.next.pos[c]) << "step " << k + 1;
+      ASSERT_EQ(a.next.vel[c], b.next.vel[c]) << "step " << k + 1;
+    }
+    if (realized.finished()) break;
+  }
+  EXPECT_EQ(realized.counters().delivered, relayed.counters().delivered);
+  EXPECT_GT(realized.counters().delivered, 300u);
+  EXPECT_GT(realized.gate()->link_down_drops(), 100u);
+  EXPECT_GT(realized.counters().verdicts.rejected(), 300u);  // the impostor's states
+  EXPECT_GT(realized.counters().statuses[static_cast<std::size_t>(StatusVerdict::kNotNetem)], 50u);
 }
 
 }  // namespace

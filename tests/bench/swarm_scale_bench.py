@@ -9,8 +9,15 @@ ring, runs netem + N agents + skein-ground in realtime mode with the skein_launc
 /proc/<pid>/status (VmRSS, VmHWM) every 0.5 s, and afterwards reads every agent's stats JSON (loop
 jitter, late ticks, stale drops, accepted samples) and netem's (samples relayed).
 
-Targets reported against: 64 agents at 10 Hz with < 0.1 % deadline misses (late ticks: an agent woke
-more than one period after its tick was due); loop jitter p99 < 1 ms at 50 Hz with 16 agents.
+Targets reported against: 64 agents at 50 Hz and 128 agents at 10 Hz (and 64 at 10 Hz) with < 0.1 %
+deadline misses (late ticks: an agent woke more than one period after its tick was due) and >= 99 % of
+the expected neighbour samples delivered (2 N p per step on a ring: relayed samples the agents accepted,
+or with --relay realization the neighbour states the link draws released; a sample older than tau_m
+steps on arrival is refused, not delivered); loop jitter p99 < 1 ms at 50 Hz with 16 agents.
+
+--relay realization (the default here) runs netem and the agents with --relay realization: netem
+publishes each step's link draws and the agents apply them; --relay samples is the relay of one DDS
+sample per link and step.
 
 Run with /usr/bin/python3 (python3-yaml, python3-psutil). Every child is stopped on exit, and on
 SIGINT, SIGTERM and SIGHUP.
@@ -36,8 +43,9 @@ from skein_launch.supervisor import STOP_SIGNALS, signal_name  # noqa: E402
 
 CLK_TCK = os.sysconf("SC_CLK_TCK")
 SAMPLE_PERIOD_S = 0.5
-DEFAULT_CONFIGS = "16x10,16x50,64x10,64x50"
-MISS_TARGET_PCT = 0.1        # 64 agents at 10 Hz
+DEFAULT_CONFIGS = "16x10,16x50,64x10,64x50,128x10"
+MISS_TARGET_PCT = 0.1        # 64 agents at 50 Hz and 128 at 10 Hz (and 64 at 10 Hz)
+DELIVERED_TARGET_PCT = 99.0  # of the expected neighbour samples, at those sizes
 JITTER_P99_TARGET_US = 1000  # 16 agents at 50 Hz
 TAIL_S = 8.0                 # after the flight: agents linger, netem drains, stats are written
 ANALYZE_TIMEOUT_S = 60.0
@@ -190,12 +198,13 @@ def run_config(args, n, rate_hz, index, work):
 
     result["loop_rt_priority"] = args.rt_priority
     result["spread_ticks"] = args.spread_ticks
+    result["relay"] = args.relay
     with open("/proc/loadavg", encoding="ascii") as f:
         result["loadavg_before"] = f.read().split()[:3]
     budget_s = args.startup_s + steps * sigma + TAIL_S
     options = SwarmOptions(config=scenario, build=args.build, qos=args.qos, mode="realtime",
                            domain=args.domain + index, out=out, timeout_s=budget_s, spread_ticks=args.spread_ticks,
-                           rt_priority=args.rt_priority, grace_s=STOP_GRACE_S)
+                           rt_priority=args.rt_priority, grace_s=STOP_GRACE_S, relay=args.relay)
     sampler = Sampler()
     next_sample = [time.monotonic()]
 
@@ -262,8 +271,8 @@ def summarize(result, sampler, swarm, start_ns, flight_s):
             "stale_drops_per_agent_max": max(s["stale_drops"] for s in stats),
             "rejected": sum(s["rejected"] for s in stats),
         }
-    # Did the relay work? Every agent counts the neighbour samples it accepted.
-    accepted = [s["verdicts"]["accepted"] for s in stats]
+    # Did the relay work? Every agent counts the neighbour samples delivered to it.
+    accepted = [s.get("delivered", s["verdicts"]["accepted"]) for s in stats]
     if accepted:
         deaf = sum(1 for a in accepted if a == 0)
         result["agents"]["accepted_samples"] = sum(accepted)
@@ -271,12 +280,15 @@ def summarize(result, sampler, swarm, start_ns, flight_s):
         if deaf:
             result["errors"].append(f"{deaf} of {len(accepted)} agents accepted no neighbour sample at all")
     expected = 2 * n * result["p"] * result["rate_hz"]  # ring: 2 directed channels per agent
+    if accepted:
+        result["agents"]["delivered_pct"] = 100.0 * sum(accepted) / (expected * flight_s)
+        result["agents"]["stale_on_arrival"] = sum(s.get("stale_on_arrival", 0) for s in stats)
     netem = swarm.netem_stats
     if netem:
         result["netem"] = dict(netem)
         result["netem"]["samples_per_s_flight"] = netem["relayed"] / flight_s
         result["netem"]["samples_per_s_expected"] = expected
-        if netem["relayed"] / flight_s < RELAY_MIN_FRACTION * expected:
+        if result["relay"] == "samples" and netem["relayed"] / flight_s < RELAY_MIN_FRACTION * expected:
             result["errors"].append(f"netem relayed {netem['relayed'] / flight_s:.0f} samples/s, expected "
                                     f"~{expected:.0f} (2 N p rate)")
     else:
@@ -355,7 +367,13 @@ def print_config(r):
         print(f"swarm CPU total {fmt(res.get('swarm_cpu_pct_total'))} % of {res['cpu_pct_available']:.0f} %; "
               f"machine busy {fmt(res.get('machine_busy_pct'))} % (the rest is other work on the host)")
     nm = r.get("netem")
-    if nm:
+    if a and a.get("delivered_pct") is not None:
+        print(f"delivered: {a['delivered_pct']:.2f} % of the expected 2 N p samples per step "
+              f"({a.get('stale_on_arrival', 0)} refused as stale on arrival)")
+    if nm and r.get("relay") == "realization":
+        print(f"netem: --relay realization, {nm.get('link_statuses', 0)} link statuses published "
+              f"(one per step), {nm['relayed']} samples relayed")
+    elif nm:
         print(f"netem: {nm['samples_per_s_flight']:.0f} samples/s over the flight (expected "
               f"~{nm['samples_per_s_expected']:.0f}; {nm['relayed']} relayed; "
               f"netem's own figure {nm['samples_per_s']:.0f}/s), dropped over t_m {nm['dropped_over_t_m']}, "
@@ -367,13 +385,20 @@ def print_config(r):
 def targets(results):
     out = []
     for r in results:
-        a = r.get("agents")
-        if r["num_agents"] == 64 and r["rate_hz"] == 10:
-            v = a.get("deadline_miss_pct") if a else None
-            out.append({"target": "64 agents at 10 Hz: deadline misses < 0.1 %", "config": r["name"],
-                        "value": v, "met": v is not None and v < MISS_TARGET_PCT and not r["errors"]})
-        if r["num_agents"] == 16 and r["rate_hz"] == 50:
-            v = a.get("jitter_p99_us_worst") if a else None
+        a = r.get("agents") or {}
+        size = (r["num_agents"], r["rate_hz"])
+        if size in ((64, 10), (64, 50), (128, 10)):
+            v = a.get("deadline_miss_pct")
+            out.append({"target": f"{size[0]} agents at {size[1]:g} Hz: deadline misses < {MISS_TARGET_PCT} %",
+                        "config": r["name"], "value": v,
+                        "met": v is not None and v < MISS_TARGET_PCT and not r["errors"]})
+        if size in ((64, 50), (128, 10)):
+            v = a.get("delivered_pct")
+            out.append({"target": f"{size[0]} agents at {size[1]:g} Hz: >= {DELIVERED_TARGET_PCT:g} % of the "
+                        "samples delivered", "config": r["name"], "value": v,
+                        "met": v is not None and v >= DELIVERED_TARGET_PCT and not r["errors"]})
+        if size == (16, 50):
+            v = a.get("jitter_p99_us_worst")
             out.append({"target": "16 agents at 50 Hz: loop jitter p99 < 1 ms (worst agent)", "config": r["name"],
                         "value": v, "met": v is not None and v < JITTER_P99_TARGET_US and not r["errors"]})
     return out
@@ -381,19 +406,21 @@ def targets(results):
 
 def print_summary(results, tgts):
     print("\n== summary ==")
-    print(f"{'config':<12}{'miss %':>9}{'jit p50':>9}{'jit p99':>9}{'jit max':>10}{'agent CPU%':>12}"
-          f"{'netem CPU%':>12}{'agent RSS':>11}{'netem RSS':>11}{'netem smp/s':>13}")
+    print(f"{'config':<12}{'relay':<13}{'miss %':>8}{'deliv %':>9}{'jit p50':>9}{'jit p99':>9}"
+          f"{'CPU% agent':>11}{'netem':>7}{'ground':>7}{'RSS MB agent':>13}{'netem':>7}{'ground':>7}"
+          f"{'load 1m':>9}")
     for r in results:
-        a, res, nm = r.get("agents") or {}, r.get("resources", {}), r.get("netem") or {}
-        ag, ne = res.get("agent", {}), res.get("netem", {})
-        print(f"{r['name']:<12}{fmt(a.get('deadline_miss_pct'), '.3f'):>9}"
+        a, res = r.get("agents") or {}, r.get("resources", {})
+        ag, ne, gr = res.get("agent", {}), res.get("netem", {}), res.get("ground", {})
+        print(f"{r['name']:<12}{r.get('relay', '-'):<13}{fmt(a.get('deadline_miss_pct'), '.3f'):>8}"
+              f"{fmt(a.get('delivered_pct'), '.2f'):>9}"
               f"{fmt(a.get('jitter_p50_us_median'), '.0f'):>9}{fmt(a.get('jitter_p99_us_worst'), '.0f'):>9}"
-              f"{fmt(a.get('jitter_max_us'), '.0f'):>10}"
-              f"{fmt(ag.get('cpu_pct_mean')):>12}{fmt(ne.get('cpu_pct_mean')):>12}"
-              f"{fmt(ag.get('rss_mb_max')):>11}{fmt(ne.get('rss_mb_max')):>11}"
-              f"{fmt(nm.get('samples_per_s_flight'), '.0f'):>13}")
-    print("(jitter in us: p50 of the median agent, p99 and max of the worst agent; CPU % mean per process; "
-          "RSS MB = peak VmHWM)")
+              f"{fmt(ag.get('cpu_pct_mean')):>11}{fmt(ne.get('cpu_pct_mean')):>7}{fmt(gr.get('cpu_pct_mean')):>7}"
+              f"{fmt(ag.get('rss_mb_max')):>13}{fmt(ne.get('rss_mb_max')):>7}{fmt(gr.get('rss_mb_max')):>7}"
+              f"{' '.join(r.get('loadavg_before', ['-'])[:1]):>9}")
+    print("(miss % = ticks woken > 1 period late; deliv % = neighbour samples delivered of 2 N p per step; "
+          "jitter in us: p50 of the median agent, p99 of the worst agent; CPU % mean per process over the "
+          "flight (agent: mean of the agents); RSS MB = peak VmHWM (agent: the largest); load 1m before the run)")
     for t in tgts:
         print(f"target {t['target']}: {t['config']} = {fmt(t['value'], '.3f')} -> {'met' if t['met'] else 'NOT met'}")
 
@@ -414,6 +441,8 @@ def main():
                     help="stagger the agents' ticks over half a period (skein-agent --tick-phase spread)")
     ap.add_argument("--rt-priority", type=int, default=0,
                     help="SCHED_FIFO priority for the agents' and netem's loop threads only (--rt-priority)")
+    ap.add_argument("--relay", choices=("realization", "samples"), default="realization",
+                    help="netem's realtime relay (skein-netem/skein-agent --relay; default %(default)s)")
     ap.add_argument("--json", help="write all results as JSON to this file")
     ap.add_argument("--work", help="directory for scenarios, logs and stats (default: a new temp dir)")
     args = ap.parse_args()

@@ -26,7 +26,8 @@ bool UseRealtimePriority(const std::string& loop, int priority) {
   if (priority == 0) return true;
   const std::string err = SetThreadRealtimePriority(priority);
   if (!err.empty()) {
-    spdlog::error("--rt-priority: {}", err);
+    // Not fatal: a loop at normal priority still runs, only with more jitter.
+    spdlog::warn("--rt-priority {}: {}; the {} runs at normal priority", priority, err, loop);
     return false;
   }
   spdlog::info("{} under SCHED_FIFO priority {}", loop, priority);

@@ -12,7 +12,8 @@ namespace skein::cli {
 std::string SetThreadRealtimePriority(int priority);
 
 /// SetThreadRealtimePriority for the thread running `loop` (e.g. "control loop"), logged either
-/// way; priority 0 does nothing. @returns false if the priority could not be set.
+/// way (a refusal is a warning: the loop goes on at normal priority); priority 0 does nothing.
+/// @returns false if the priority could not be set.
 bool UseRealtimePriority(const std::string& loop, int priority);
 
 }  // namespace skein::cli
