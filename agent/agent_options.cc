@@ -30,7 +30,9 @@ void AddAgentOptions(CLI::App& app, AgentOptions* o) {
       ->check(cli::Positive());
   app.add_option("--tick-phase", o->tick_phase,
                  "realtime: tick this fraction of sigma after the nominal instant, in [0, 0.5); "
-                 "'spread' gives agent i (i - 1) / N * 0.5")
+                 "'spread' gives agent i (i - 1) / N * 0.5, so that agents sharing cores do not "
+                 "all wake at once (loop jitter p99 at 16 agents x 50 Hz on 2 cores: 2.7 ms "
+                 "against 5.7 ms with 0, under load)")
       ->capture_default_str();
   cli::AddRtPriorityOption(app, &o->rt_priority, "control loop");
   app.add_flag("--force", o->force, "run even if the gains are not stable without delay");

@@ -25,11 +25,11 @@ struct AgentOptions {
   cli::DdsOptions dds;
   int id = 0;  ///< 1-based; 0 until --id or the host file gives it
   cli::RunMode mode = cli::RunMode::kLockstep;
-  bool no_netem = false;            ///< realtime: read peers' states directly
-  double mission_timeout_s = 60.0;  ///< how long to wait for the mission
-  std::string tick_phase = "0";     ///< realtime: a fraction of sigma in [0, 0.5), or "spread"
-  int rt_priority = 0;              ///< realtime: SCHED_FIFO priority of the control loop
-  bool force = false;               ///< run even with gains that are not delay-free stable
+  bool no_netem = false;              ///< realtime: read peers' states directly
+  double mission_timeout_s = 60.0;    ///< how long to wait for the mission
+  std::string tick_phase = "spread";  ///< realtime: a fraction of sigma in [0, 0.5), or "spread"
+  int rt_priority = 0;                ///< realtime: SCHED_FIFO priority of the control loop
+  bool force = false;                 ///< run even with gains that are not delay-free stable
   std::string stats_json;
   /// realtime via netem: --relay samples | realization
   RelayMode relay = RelayMode::kSamples;

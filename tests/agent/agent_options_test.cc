@@ -29,7 +29,11 @@ TEST(AgentOptionsTest, DefaultsAndParsing) {
   EXPECT_EQ(o.id, 3);
   EXPECT_EQ(o.mode, cli::RunMode::kLockstep);
   EXPECT_EQ(o.mission_timeout_s, 60.0);
-  EXPECT_EQ(o.tick_phase, "0");
+  EXPECT_EQ(o.tick_phase, "spread");  // agents sharing cores do not all wake at once
+  EXPECT_EQ(o.relay, RelayMode::kSamples);
+  EXPECT_EQ(Parse({"--config", "x", "--id", "1", "--relay", "realization"}).relay,
+            RelayMode::kRealization);
+  EXPECT_THROW(Parse({"--config", "x", "--id", "1", "--relay", "both"}), CLI::ValidationError);
   EXPECT_FALSE(o.no_netem);
   const AgentOptions r = Parse({"--config", "x.yaml", "--id", "1", "--mode", "realtime",
                                 "--no-netem", "--tick-phase", "spread", "--rt-priority", "50"});
@@ -69,6 +73,12 @@ TEST(AgentOptionsTest, ChecksAgainstTheScenario) {
   core::SwarmSpec tight = spec;
   tight.delays.t_m_s = 0.5 * spec.sigma_s;  // a neighbour's newest sample is already too old
   EXPECT_THROW(CheckAgentOptions(o, tight), cli::UsageError);
+  o.relay = RelayMode::kRealization;  // with --no-netem: no netem draws to apply
+  EXPECT_THROW(CheckAgentOptions(o, spec), cli::UsageError);
+  o.no_netem = false;
+  EXPECT_NO_THROW(CheckAgentOptions(o, spec));
+  o.mode = cli::RunMode::kLockstep;  // lockstep relays samples: netem is the clock
+  EXPECT_THROW(CheckAgentOptions(o, spec), cli::UsageError);
 }
 
 TEST(AgentOptionsTest, HostConfigFlag) {

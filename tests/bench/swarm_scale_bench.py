@@ -199,6 +199,7 @@ def run_config(args, n, rate_hz, index, work):
     result["loop_rt_priority"] = args.rt_priority
     result["spread_ticks"] = args.spread_ticks
     result["relay"] = args.relay
+    result["security"] = args.security
     with open("/proc/loadavg", encoding="ascii") as f:
         result["loadavg_before"] = f.read().split()[:3]
     budget_s = args.startup_s + steps * sigma + TAIL_S
@@ -443,6 +444,10 @@ def main():
                     help="SCHED_FIFO priority for the agents' and netem's loop threads only (--rt-priority)")
     ap.add_argument("--relay", choices=("realization", "samples"), default="realization",
                     help="netem's realtime relay (skein-netem/skein-agent --relay; default %(default)s)")
+    ap.add_argument("--security", choices=("qos", "off"), default="qos",
+                    help="'off' runs with a copy of --qos whose DDS Security is off (Fast DDS 2.9's "
+                         "handshakes between ~66 participants do not all finish on a loaded 2-core "
+                         "host); 'qos' as the file says (default)")
     ap.add_argument("--json", help="write all results as JSON to this file")
     ap.add_argument("--work", help="directory for scenarios, logs and stats (default: a new temp dir)")
     args = ap.parse_args()
@@ -462,6 +467,14 @@ def main():
     work = os.path.abspath(args.work) if args.work else tempfile.mkdtemp(prefix="skein_scale_")
     os.makedirs(work, exist_ok=True)
     log(f"work dir {work}")
+    if args.security == "off":
+        with open(args.qos, encoding="utf-8") as f:
+            text = f.read()
+        if "  enabled: true " not in text:
+            sys.exit(f"swarm_scale_bench: {args.qos}: no 'security: enabled: true' to turn off")
+        args.qos = os.path.join(work, "qos_insecure.yaml")
+        with open(args.qos, "w", encoding="utf-8") as f:
+            f.write(text.replace("  enabled: true ", "  enabled: false", 1))
 
     for s in STOP_SIGNALS:
         signal.signal(s, on_signal)

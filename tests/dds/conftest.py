@@ -17,6 +17,7 @@ PKI_AGENTS = 16
 DOMAINS = {
     "test_lockstep_bitexact::test_equals_skein_sim[paper_4]": 71,
     "test_realtime::test_reaches_the_formation": 72,
+    "test_realtime::test_reaches_the_formation_with_the_link_draws_applied_by_the_agents": 76,
     "test_bad_samples::test_bad_samples_are_rejected_and_never_used": 73,
     "test_stale_and_dead::test_samples_older_than_t_m_are_dropped_and_counted": 74,
     "test_stale_and_dead::test_the_survivors_of_a_killed_agent_converge": 75,
