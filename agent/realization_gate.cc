@@ -29,7 +29,7 @@ RealizationGate::RealizationGate(const core::Topology& topology, int self, int h
     : self_(self),
       num_agents_(topology.num_agents()),
       history_(std::max(history_steps, 1) + 2),
-      max_delay_(std::min(max_delay_steps, 127)),  // stored in an int8
+      max_delay_(max_delay_steps),
       sigma_ns_(sigma_ns),
       neighbours_(topology.neighbours_begin(self), topology.neighbours_end(self)) {
   std::sort(neighbours_.begin(), neighbours_.end());
@@ -58,7 +58,7 @@ StatusVerdict RealizationGate::OfferStatus(std::string_view writer,
   if (DrawOf(status.step) != nullptr) return StatusVerdict::kDuplicate;
   // Validate the whole status before keeping any of it: a lie is refused, never half applied.
   std::fill(seen_.begin(), seen_.end(), 0);
-  std::vector<std::int8_t>& next = scratch_delay_;
+  std::vector<int>& next = scratch_delay_;
   std::fill(next.begin(), next.end(), -1);
   for (const dds::LinkReport& l : status.links) {
     // Either order (netem lists a link as the scenario does), never a loop.
@@ -75,7 +75,7 @@ StatusVerdict RealizationGate::OfferStatus(std::string_view writer,
     if (!l.alive) continue;
     const int d = a == self_ ? l.delay_ji : l.delay_ij;  // the channel other -> self
     if (d < 0 || d > max_delay_) return StatusVerdict::kBadDelay;
-    next[static_cast<std::size_t>(k)] = static_cast<std::int8_t>(d);
+    next[static_cast<std::size_t>(k)] = d;
   }
   Draw& slot = draws_[static_cast<std::size_t>(status.step % history_)];
   if (slot.step > status.step) return StatusVerdict::kBadStep;  // older than what we keep

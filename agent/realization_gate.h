@@ -64,7 +64,7 @@ class RealizationGate {
  private:
   struct Draw {  // one step's draws of our links
     std::int64_t step = -1;
-    std::vector<std::int8_t> delay;  // per neighbour: channel delay j -> self, -1 when down
+    std::vector<int> delay;  // per neighbour: channel delay j -> self, -1 when down
   };
   struct Held {
     std::int64_t step = -1;
@@ -80,11 +80,11 @@ class RealizationGate {
   int history_;
   int max_delay_;
   std::int64_t sigma_ns_;
-  std::vector<int> neighbours_;             // ascending, 0-based
-  std::vector<Draw> draws_;                 // ring by step % history_
-  std::vector<Held> held_;                  // neighbour-major rings by step % history_
-  std::vector<std::int8_t> seen_;           // scratch: which of our links a status listed
-  std::vector<std::int8_t> scratch_delay_;  // scratch: the status being checked
+  std::vector<int> neighbours_;     // ascending, 0-based
+  std::vector<Draw> draws_;         // ring by step % history_
+  std::vector<Held> held_;          // neighbour-major rings by step % history_
+  std::vector<std::int8_t> seen_;   // scratch: which of our links a status listed
+  std::vector<int> scratch_delay_;  // scratch: the status being checked
   std::uint64_t link_down_drops_ = 0, released_ = 0, unrealized_drops_ = 0;
 };
 
