@@ -215,7 +215,8 @@ class AgentNode::Impl {
     if (status_in_) {
       // The draws first: a state whose draw is here is released in this same call.
       status_in_->TakeEach([&](const dds::Received<msg::LinkStatus>& r) {
-        core_->OfferLinkStatus(r.writer, dds::FromMsg(r.data));
+        dds::FromMsg(r.data, &status_);  // into a kept report: the tick allocates nothing
+        core_->OfferLinkStatus(r.writer, status_);
       });
       states_in_->TakeEach([&](const dds::Received<msg::AgentState>& r) {
         core_->OfferRealizedPeer(r.writer, dds::FromMsg(r.data));
@@ -411,6 +412,7 @@ class AgentNode::Impl {
   std::optional<dds::StateReaders> states_in_;
   std::optional<ClockReader> clock_in_;
   std::optional<StatusReader> status_in_;  // realtime --relay realization
+  dds::LinkStatusReport status_;
   dds::MissionInfo mission_;
   std::optional<AgentCore> core_;
   dds::StateReport last_;

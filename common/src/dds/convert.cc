@@ -83,13 +83,18 @@ RelayedSample FromMsg(const msg::LinkSample& m) {
 
 LinkStatusReport FromMsg(const msg::LinkStatus& m) {
   LinkStatusReport r;
-  r.step = m.step();
-  r.links.reserve(m.links().size());
+  FromMsg(m, &r);
+  return r;
+}
+
+void FromMsg(const msg::LinkStatus& m, LinkStatusReport* out) {
+  out->step = m.step();
+  out->links.clear();  // keeps its capacity
+  out->links.reserve(m.links().size());
   for (const msg::LinkState& l : m.links()) {
-    r.links.push_back(
+    out->links.push_back(
         {static_cast<int>(l.i()), static_cast<int>(l.j()), l.alive(), l.delay_ij(), l.delay_ji()});
   }
-  return r;
 }
 
 msg::ClockTick ToMsg(const ClockTickReport& t) {

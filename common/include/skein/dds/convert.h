@@ -29,6 +29,8 @@ RelayedSample FromMsg(const msg::LinkSample& m);
 void MakeLinkStatus(const core::Topology& topology, const core::NetworkRealization& r,
                     msg::LinkStatus* out);
 LinkStatusReport FromMsg(const msg::LinkStatus& m);
+/// The same into `*out`, reusing its storage (nothing allocated once it has held as many links).
+void FromMsg(const msg::LinkStatus& m, LinkStatusReport* out);
 
 msg::ClockTick ToMsg(const ClockTickReport& t);
 ClockTickReport FromMsg(const msg::ClockTick& m);
