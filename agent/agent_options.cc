@@ -14,12 +14,25 @@ void AddAgentOptions(CLI::App& app, AgentOptions* o) {
   cli::AddModeOption(app, &o->mode);
   app.add_flag("--no-netem", o->no_netem,
                "realtime: read peers' states directly (the real network is the delay)");
+  app.add_option_function<std::string>(
+         "--relay",
+         [o](const std::string& v) {
+           o->relay = v == "realization" ? RelayMode::kRealization : RelayMode::kSamples;
+         },
+         "realtime via netem: 'samples' (netem relays each neighbour sample) or 'realization' "
+         "(netem publishes each step's link draws and this agent applies them to its neighbours' "
+         "own states: the same failures and delays, with far fewer DDS samples)")
+      ->check(CLI::IsMember({"samples", "realization"}).description(""))
+      ->type_name("samples|realization")
+      ->default_str("samples");
   app.add_option("--mission-timeout", o->mission_timeout_s, "seconds to wait for the mission")
       ->capture_default_str()
       ->check(cli::Positive());
   app.add_option("--tick-phase", o->tick_phase,
                  "realtime: tick this fraction of sigma after the nominal instant, in [0, 0.5); "
-                 "'spread' gives agent i (i - 1) / N * 0.5")
+                 "'spread' gives agent i (i - 1) / N * 0.5, so that agents sharing cores do not "
+                 "all wake at once (loop jitter p99 at 16 agents x 50 Hz on 2 cores: 2.7 ms "
+                 "against 5.7 ms with 0, under load)")
       ->capture_default_str();
   cli::AddRtPriorityOption(app, &o->rt_priority, "control loop");
   app.add_flag("--force", o->force,
@@ -67,6 +80,9 @@ void CheckAgentOptions(const AgentOptions& o, const core::SwarmSpec& spec) {
   }
   const bool realtime = o.mode == cli::RunMode::kRealtime;
   if (o.no_netem && !realtime) throw cli::UsageError("--no-netem needs --mode realtime");
+  if (o.relay == RelayMode::kRealization && (!realtime || o.no_netem)) {
+    throw cli::UsageError("--relay realization needs --mode realtime, without --no-netem");
+  }
   if (realtime && spec.delays.t_m_s < spec.sigma_s) {
     throw cli::UsageError(
         "realtime needs t_m >= sigma (a neighbour's newest sample is one period old)");
