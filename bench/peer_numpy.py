@@ -325,7 +325,8 @@ def main(argv=None):
     ap.add_argument("--print-edges", action="store_true",
                     help="print the graph's edges, one 0-based 'i j' per line, and exit")
     ap.add_argument("--steps", type=int, default=0,
-                    help="timed steps (default: 1e6 agent-steps, 200 to 50000 steps)")
+                    help="timed steps (default: 1e6 agent-steps, 200 to 2000 steps; the C++ bench also times "
+                         "flights of 2000 steps, before converged errors underflow to subnormals)")
     ap.add_argument("--tau-m", type=int, default=2)
     ap.add_argument("--p", type=float, default=0.7)
     ap.add_argument("--seed", type=int, default=20240601)
@@ -340,7 +341,7 @@ def main(argv=None):
     if args.print_edges:
         sys.stdout.writelines(f"{i} {j}\n" for i, j in edges)
         return
-    steps = args.steps or max(200, min(50_000, 1_000_000 // n))
+    steps = args.steps or max(200, min(2000, 1_000_000 // n))
     json.dump(run(n, graph, edges, steps, args.tau_m, args.p, seed=args.seed), sys.stdout)
     sys.stdout.write("\n")
 

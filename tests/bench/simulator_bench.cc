@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "skein/core/lyapunov.h"
@@ -28,6 +29,9 @@ namespace skein::core {
 namespace {
 
 enum class Graph { kRing, kRegular6 };
+
+// Steps of one timed flight (the paper's missions are about this long); see RunStepBenchmark.
+constexpr std::int64_t kFlightSteps = 2000;
 
 // The ring, or the 6-regular graph with the generator's default seed kDefaultRandomRegularSeed
 // (0x5eed0006, the numpy peer's GRAPH_SEED).
@@ -75,15 +79,31 @@ bool AllFinite(const std::vector<AgentState>& states) {
 void RunStepBenchmark(benchmark::State& state, Graph graph, int threads = 1) {
   const int n = static_cast<int>(state.range(0));
   const SwarmSpec spec = MakeSpec(n, graph);
-  Simulator sim(spec, {.threads = threads});
+  auto sim = std::make_unique<Simulator>(spec, SimulatorOptions{.threads = threads});
   // Warm up past the initial function (t < tau_m) so the timed loop sees steady-state lookups.
-  for (int t = 0; t < 8; ++t) sim.Step();
+  for (int t = 0; t < 8; ++t) sim->Step();
+  std::int64_t flown = 0;
   for (auto _ : state) {
-    const StepView& v = sim.Step();
+    const StepView& v = sim->Step();
     benchmark::DoNotOptimize(&v);
     benchmark::ClobberMemory();
+    // Flights of kFlightSteps: after ~1e4 steps the converged vertical errors underflow to
+    // subnormals, which makes every step ~4x slower and would make the rate depend on how long
+    // Google Benchmark chooses to run.
+    if (++flown == kFlightSteps) {
+      state.PauseTiming();
+      if (!AllFinite(sim->states())) {
+        state.ResumeTiming();
+        state.SkipWithError("state became non-finite");
+        return;
+      }
+      sim = std::make_unique<Simulator>(spec, SimulatorOptions{.threads = threads});
+      for (int t = 0; t < 8; ++t) sim->Step();
+      flown = 0;
+      state.ResumeTiming();
+    }
   }
-  if (!AllFinite(sim.states())) {
+  if (!AllFinite(sim->states())) {
     state.SkipWithError("state became non-finite");
     return;
   }
