@@ -7,8 +7,18 @@
 # on 1 and 2 threads. One-thread rates are per CPU second; 2-thread, ensemble and Monte Carlo
 # rates per wall second (on a busy machine they fall with the load).
 #
+# Then, from the same build directory (issue 11's four parts, each with its peer in the same run):
+#   startup  bench/startup_bench.sh: skein-sim end to end against its own stepping at N = 4096,
+#            skein-agent --check-only CPU;
+#   analyze  bench/analyze_bench.sh: skein-analyze on the paper's config and 64/256-agent rings,
+#            with --general-path as the peer;
+#   scale    tests/bench/swarm_scale_bench.py (about 8 min, starts up to 130 processes): the realtime
+#            swarm with --relay realization, then 64 x 50 Hz with the relay of samples as its peer.
+#
 # Usage: bench/run_benchmarks.sh [path/to/skein-bench]
-#   SKEIN_BENCH  the benchmark binary (default build/skein-bench; the first argument wins)
+#   PARTS        which parts run (default "sim startup analyze"; add "scale" for the swarm)
+#   SKEIN_BENCH  the benchmark binary (default build/skein-bench; the first argument wins); the
+#                other parts use the binaries in its directory
 #   OUT_DIR      where the JSON results go (default build/bench)
 #   REPS         repetitions of every measurement (default 3); the table shows medians
 #   PYTHON       interpreter for the peer (default /usr/bin/python3, Debian's python3-numpy; the
@@ -33,12 +43,23 @@ graphs=(ring regular6)
 pin=()
 if [[ -n "${PIN_CPU:-}" ]]; then pin=(taskset -c "$PIN_CPU"); fi
 
+parts=" ${PARTS:-sim startup analyze} "
+build_dir="$(cd "$(dirname "$bench")" && pwd)"
+has_part() { [[ "$parts" == *" $1 "* ]]; }
+for p in $parts; do
+  case "$p" in
+    sim | startup | analyze | scale) ;;
+    *) echo "run_benchmarks.sh: unknown part '$p' in PARTS (sim, startup, analyze, scale)" >&2; exit 2 ;;
+  esac
+done
+
 if [[ ! -x "$bench" ]]; then
   echo "run_benchmarks.sh: no benchmark binary at $bench (build the skein-bench target)" >&2
   exit 1
 fi
 mkdir -p "$out_dir"
 
+if has_part sim; then
 echo "== skein: $bench"
 "${pin[@]}" "$bench" \
   --benchmark_filter='^(BM_SimulatorStep_|BM_SimulatorStepThreads2_|BM_EnsembleStep_|BM_LyapunovMonteCarlo)' \
@@ -98,3 +119,20 @@ if extra:
         one = statistics.median(extra.get((name, 1), [float("nan")]))
         print(f"{name:<28} {threads:>7} {v:>12.4g} {v / one:>10.2f}")
 EOF
+fi
+
+if has_part startup; then
+  echo "== start-up: $here/startup_bench.sh $build_dir"
+  REPS="$reps" PYTHON="$python" "$here/startup_bench.sh" "$build_dir"
+fi
+if has_part analyze; then
+  echo "== analysis: $here/analyze_bench.sh $build_dir/skein-analyze"
+  REPS="$reps" "$here/analyze_bench.sh" "$build_dir/skein-analyze"
+fi
+if has_part scale; then
+  echo "== realtime swarm: tests/bench/swarm_scale_bench.py (relay by realization, then the relay of samples)"
+  "$python" "$root/tests/bench/swarm_scale_bench.py" --build "$build_dir" --security off \
+    --json "$out_dir/scale.json"
+  "$python" "$root/tests/bench/swarm_scale_bench.py" --build "$build_dir" --security off \
+    --relay samples --configs 16x50,64x50 --json "$out_dir/scale_samples.json"
+fi

@@ -43,7 +43,8 @@ def parse_args(argv=None):
     ap.add_argument("--kill-at-step", type=int,
                     help="test hook: kill the agent once the recording has reached this step instead")
     ap.add_argument("--spread-ticks", action="store_true",
-                    help="realtime: stagger the agents' ticks over half a period (skein-agent --tick-phase spread)")
+                    help="realtime: stagger the agents' ticks over half a period (skein-agent --tick-phase spread; "
+                         "the default now, kept for old scripts)")
     ap.add_argument("--rt-priority", type=int, default=0,
                     help="realtime: SCHED_FIFO priority for the agents' and netem's loops (needs CAP_SYS_NICE)")
     ap.add_argument("--crazyflies", help="fleet file (crazyswarm2-style crazyflies.yaml): the ground station "
