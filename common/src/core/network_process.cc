@@ -13,19 +13,10 @@ NetworkProcess::NetworkProcess(const SwarmSpec& spec, const Topology& topology, 
       links_(spec.link, topology, seed),
       delays_(spec.delays, topology, spec.tau_m()) {
   for (int i = 0; i < topology.num_agents(); ++i) {
-    internal_hash_.push_back(EntityHash(DrawStream::kInternalDelay, static_cast<std::uint64_t>(i)));
     const DelaySpec& law = delays_.internal_law(i);
     if (law.kind == DelaySpec::Kind::kFixed) internal_fixed_.emplace_back(i, law.steps);
   }
-  channel_hash_.resize(2 * static_cast<std::size_t>(topology.num_edges()));
-  for (int e = 0; e < topology.num_edges(); ++e) {
-    const Edge& ed = topology.edges()[e];
-    channel_hash_[Topology::ChannelId(e, ed.i, ed.j)] =
-        EntityHash(DrawStream::kChannelDelay, ChannelEntity(ed.i, ed.j));
-    channel_hash_[Topology::ChannelId(e, ed.j, ed.i)] =
-        EntityHash(DrawStream::kChannelDelay, ChannelEntity(ed.j, ed.i));
-  }
-  for (int c = 0; c < static_cast<int>(channel_hash_.size()); ++c) {
+  for (int c = 0; c < static_cast<int>(delays_.channel_hashes().size()); ++c) {
     const DelaySpec& law = delays_.channel_law(c);
     if (law.kind == DelaySpec::Kind::kFixed) channel_fixed_.emplace_back(c, law.steps);
   }
@@ -61,15 +52,16 @@ void NetworkProcess::DrawPart(int part, int parts, NetworkRealization* out) cons
   const int values = delays_.tau_m() + 1;
   const int i0 = split(n, part), i1 = split(n, part + 1);
   int* internal = out->internal_delay.data();
-  if (internal_fixed_.size() != internal_hash_.size()) {  // skip the draws if every law is fixed
-    kernels::DrawIndices(key, internal_hash_.data(), values, i0, i1, internal);
+  if (internal_fixed_.size() !=
+      delays_.internal_hashes().size()) {  // skip the draws if every law is fixed
+    kernels::DrawIndices(key, delays_.internal_hashes().data(), values, i0, i1, internal);
   }
   for (const auto& [i, steps] : internal_fixed_) {
     if (i >= i0 && i < i1) internal[i] = steps;
   }
   int* channel = out->channel_delay.data();
-  if (channel_fixed_.size() != channel_hash_.size()) {
-    kernels::DrawIndices(key, channel_hash_.data(), values, 2 * e0, 2 * e1, channel);
+  if (channel_fixed_.size() != delays_.channel_hashes().size()) {
+    kernels::DrawIndices(key, delays_.channel_hashes().data(), values, 2 * e0, 2 * e1, channel);
   }
   for (const auto& [c, steps] : channel_fixed_) {
     if (c >= 2 * e0 && c < 2 * e1) channel[c] = steps;

@@ -37,6 +37,11 @@ class DelayModel {
   const DelaySpec& internal_law(int i) const { return internal_[i]; }
   const DelaySpec& channel_law(int channel) const { return channel_[channel]; }
 
+  /// The per-entity halves of the draws (EntityHash), per agent and per channel id, for the bulk
+  /// draws of NetworkProcess.
+  const std::vector<std::uint64_t>& internal_hashes() const { return internal_hash_; }
+  const std::vector<std::uint64_t>& channel_hashes() const { return channel_hash_; }
+
   /// P(delay == l) under `law` for l in 0..tau_m.
   double Probability(const DelaySpec& law, int l) const;
 

@@ -48,9 +48,8 @@ class NetworkProcess {
   std::uint64_t seed_;
   LinkModel links_;
   DelayModel delays_;
-  // The uniform delays drawn in bulk (draw_kernels.h): entity hashes in agent and channel order,
-  // and the few fixed laws written over them.
-  std::vector<std::uint64_t> internal_hash_, channel_hash_;
+  // The uniform delays are drawn in bulk (draw_kernels.h) over delays_'s entity hashes, and the
+  // few fixed laws written over them.
   std::vector<std::pair<int, int>> internal_fixed_, channel_fixed_;  // (index, steps)
 };
 
