@@ -203,53 +203,61 @@ INSTANTIATE_TEST_SUITE_P(
 // An independent step written the plain way: full state history, the draws of NetworkProcess,
 // CalcControlInput over the alive neighbours (controller.h, as the agents call it) and StepModel.
 // The simulator shares error terms between neighbours; this one makes every term from its
-// sample, so agreement checks that sharing changed no bit.
+// sample, so agreement checks that sharing changed no bit. The 600-agent random 6-regular graph
+// has neighbours far apart in index, so it also takes the update loop's prefetching path.
 TEST(SimulatorTest, EqualsAPlainStepBitForBit) {
-  for (const bool compensated : {false, true}) {
-    for (const bool ge : {false, true}) {
-      Scenario sc{.name = "plain", .n = 9, .gilbert_elliott = ge, .compensated = compensated};
-      SwarmSpec spec = MakeScenario(sc);
-      spec.edges = GenerateEdges(9, {.kind = TopologyGeneratorSpec::Kind::kComplete});
-      const int n = spec.num_agents, tau_m = spec.tau_m();
-      const Topology topo(n, spec.edges);
-      NetworkProcess net(spec, topo);
-      const ReferenceModel ref(spec);
-      std::vector<std::vector<AgentState>> history{MakeInitialStates(spec)};  // history[t]
-      const auto state_at = [&](std::int64_t s, int i) {
-        return history[static_cast<std::size_t>(std::max<std::int64_t>(s, 0))][i];
-      };
-      Simulator sim(spec);
-      NetworkRealization r;
-      for (std::int64_t t = 0; t < 60; ++t) {
-        net.Draw(t, &r);
-        std::vector<AgentState> next(n);
-        std::vector<Vec3> inputs(n);
-        for (int i = 0; i < n; ++i) {
-          const int tau_ii = r.internal_delay[i];
-          const ControlSample self{state_at(t - tau_ii, i),
-                                   ref.At(i, compensated ? t - tau_ii : t)};
-          std::vector<ControlSample> nbs;
-          for (int k = 0; k < topo.degree(i); ++k) {
-            const int j = topo.neighbours_begin(i)[k];
-            const int e = topo.neighbour_edges_begin(i)[k];
-            if (!r.link_alive[e]) continue;
-            const int tau_ji = r.channel_delay[Topology::ChannelId(e, j, i)];
-            ASSERT_LE(tau_ji, tau_m);
-            nbs.push_back({state_at(t - tau_ji, j), ref.At(j, compensated ? t - tau_ji : t)});
+  for (const bool scattered : {false, true}) {
+    for (const bool compensated : {false, true}) {
+      for (const bool ge : {false, true}) {
+        const int agents = scattered ? 600 : 9;
+        Scenario sc{
+            .name = "plain", .n = agents, .gilbert_elliott = ge, .compensated = compensated};
+        SwarmSpec spec = MakeScenario(sc);
+        spec.edges =
+            scattered ? GenerateEdges(agents, {.kind = TopologyGeneratorSpec::Kind::kRandomRegular,
+                                               .degree = 6})
+                      : GenerateEdges(agents, {.kind = TopologyGeneratorSpec::Kind::kComplete});
+        const int n = spec.num_agents, tau_m = spec.tau_m();
+        const Topology topo(n, spec.edges);
+        NetworkProcess net(spec, topo);
+        const ReferenceModel ref(spec);
+        std::vector<std::vector<AgentState>> history{MakeInitialStates(spec)};  // history[t]
+        const auto state_at = [&](std::int64_t s, int i) {
+          return history[static_cast<std::size_t>(std::max<std::int64_t>(s, 0))][i];
+        };
+        Simulator sim(spec);
+        NetworkRealization r;
+        for (std::int64_t t = 0; t < 60; ++t) {
+          net.Draw(t, &r);
+          std::vector<AgentState> next(n);
+          std::vector<Vec3> inputs(n);
+          for (int i = 0; i < n; ++i) {
+            const int tau_ii = r.internal_delay[i];
+            const ControlSample self{state_at(t - tau_ii, i),
+                                     ref.At(i, compensated ? t - tau_ii : t)};
+            std::vector<ControlSample> nbs;
+            for (int k = 0; k < topo.degree(i); ++k) {
+              const int j = topo.neighbours_begin(i)[k];
+              const int e = topo.neighbour_edges_begin(i)[k];
+              if (!r.link_alive[e]) continue;
+              const int tau_ji = r.channel_delay[Topology::ChannelId(e, j, i)];
+              ASSERT_LE(tau_ji, tau_m);
+              nbs.push_back({state_at(t - tau_ji, j), ref.At(j, compensated ? t - tau_ji : t)});
+            }
+            const Vec3 ff = ref.Feedforward(ref.At(i, t), ref.At(i, t + 1));
+            inputs[i] = CalcControlInput(spec.gains, self, nbs, ff);
+            next[i] = StepModel(history.back()[i], inputs[i], spec.sigma_s);
           }
-          const Vec3 ff = ref.Feedforward(ref.At(i, t), ref.At(i, t + 1));
-          inputs[i] = CalcControlInput(spec.gains, self, nbs, ff);
-          next[i] = StepModel(history.back()[i], inputs[i], spec.sigma_s);
+          const StepView& v = sim.Step();
+          for (int i = 0; i < n; ++i) {
+            ASSERT_EQ(std::memcmp(&v.inputs[i], &inputs[i], sizeof(Vec3)), 0)
+                << "t " << t << " agent " << i << " compensated " << compensated << " ge " << ge
+                << ": " << v.inputs[i][0] << " vs " << inputs[i][0] << ", " << v.inputs[i][1]
+                << " vs " << inputs[i][1] << ", " << v.inputs[i][2] << " vs " << inputs[i][2];
+          }
+          history.push_back(next);
+          ASSERT_EQ(std::memcmp(sim.states().data(), next.data(), n * sizeof(AgentState)), 0);
         }
-        const StepView& v = sim.Step();
-        for (int i = 0; i < n; ++i) {
-          ASSERT_EQ(std::memcmp(&v.inputs[i], &inputs[i], sizeof(Vec3)), 0)
-              << "t " << t << " agent " << i << " compensated " << compensated << " ge " << ge
-              << ": " << v.inputs[i][0] << " vs " << inputs[i][0] << ", " << v.inputs[i][1]
-              << " vs " << inputs[i][1] << ", " << v.inputs[i][2] << " vs " << inputs[i][2];
-        }
-        history.push_back(next);
-        ASSERT_EQ(std::memcmp(sim.states().data(), next.data(), n * sizeof(AgentState)), 0);
       }
     }
   }
