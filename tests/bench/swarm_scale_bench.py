@@ -19,6 +19,17 @@ steps on arrival is refused, not delivered); loop jitter p99 < 1 ms at 50 Hz wit
 publishes each step's link draws and the agents apply them; --relay samples is the relay of one DDS
 sample per link and step.
 
+--discovery server starts a Fast DDS discovery server (fast-discovery-server, package fastdds-tools)
+on 127.0.0.1 for each configuration and runs every process as its client, with SHM for the data and
+UDPv4 only to reach the server (transport: both). With simple discovery every participant discovers,
+matches and keeps alive (SPDP, SEDP heartbeats and ACKNACKs) all N + 1 others; through the server
+each learns only the participants it shares a topic with (its ring neighbours, netem and the ground
+station), so discovery and its upkeep are O(N) instead of O(N^2). Security must then be off
+(README, "Deploying": the server cannot authenticate yet).
+
+CPU per tick: the agents' mean CPU seconds per control tick (utime + stime over the flight from
+/proc, divided by the ticks), less sensitive to other load on the host than the misses are.
+
 Run with /usr/bin/python3 (python3-yaml, python3-psutil). Every child is stopped on exit, and on
 SIGINT, SIGTERM and SIGHUP.
 """
@@ -26,7 +37,9 @@ import argparse
 import json
 import os
 import re
+import shutil
 import signal
+import socket
 import subprocess
 import sys
 import tempfile
@@ -52,6 +65,9 @@ ANALYZE_TIMEOUT_S = 60.0
 STOP_GRACE_S = 5.0           # SIGTERM -> SIGKILL
 RELAY_MIN_FRACTION = 0.9     # of 2 N p rate samples/s, else the relay counts as broken
 LAUNCHER = "launcher"        # this script, which supervises the swarm
+DISCOVERY_SERVER = "fast-discovery-server"
+SERVER_ADDRESS = "127.0.0.1"
+SERVER_START_S = 1.0         # for the server to bind its port before the first client starts
 
 
 def on_signal(signum, frame):
@@ -178,6 +194,62 @@ class Sampler:
         return 100.0 * (b1 - b0) / max(1, a1 - a0) * os.cpu_count()
 
 
+# ---- discovery server ----------------------------------------------------------------------------
+
+def free_udp_port():
+    """A UDP port nothing is bound to now (the server binds it a moment later)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
+        sock.bind((SERVER_ADDRESS, 0))
+        return sock.getsockname()[1]
+
+
+def server_qos(qos_path, port, out_path):
+    """A copy of the QoS file whose processes are clients of the server at SERVER_ADDRESS:port."""
+    with open(qos_path, encoding="utf-8") as f:
+        qos = yaml.safe_load(f) or {}
+    sec = qos.get("security", {})
+    if sec is not False and sec != "off" and (not isinstance(sec, dict) or sec.get("enabled", True)):
+        sys.exit("swarm_scale_bench: --discovery server needs --security off (the server cannot "
+                 "authenticate yet; README, 'Deploying')")
+    qos["discovery"] = {"mode": "server", "server": SERVER_ADDRESS, "port": port, "server_id": 0}
+    if qos.get("transport", "shm") == "shm":
+        qos["transport"] = "both"  # SHM for the data, UDPv4 to reach the server
+    with open(out_path, "w", encoding="utf-8") as f:
+        yaml.safe_dump(qos, f, sort_keys=False)
+    return out_path
+
+
+class DiscoveryServer:
+    """fast-discovery-server -i 0 on SERVER_ADDRESS for one configuration; stopped on exit."""
+
+    def __init__(self, out):
+        self.port = free_udp_port()
+        self.log_path = os.path.join(out, "discovery_server.log")
+        self.proc = None
+
+    def __enter__(self):
+        exe = shutil.which(DISCOVERY_SERVER)
+        if exe is None:
+            raise RuntimeError(f"{DISCOVERY_SERVER} not found (Debian package fastdds-tools)")
+        with open(self.log_path, "w", encoding="utf-8") as logf:
+            self.proc = subprocess.Popen([exe, "-i", "0", "-l", SERVER_ADDRESS, "-p", str(self.port)],
+                                         stdout=logf, stderr=subprocess.STDOUT, start_new_session=True)
+        time.sleep(SERVER_START_S)
+        if self.proc.poll() is not None:
+            raise RuntimeError(f"{DISCOVERY_SERVER} exited ({self.proc.returncode}); see {self.log_path}")
+        return self
+
+    def __exit__(self, *exc):
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(timeout=STOP_GRACE_S)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        return False
+
+
 # ---- one configuration ---------------------------------------------------------------------------
 
 def run_config(args, n, rate_hz, index, work):
@@ -200,10 +272,25 @@ def run_config(args, n, rate_hz, index, work):
     result["spread_ticks"] = args.spread_ticks
     result["relay"] = args.relay
     result["security"] = args.security
+    result["discovery"] = args.discovery
+    if args.discovery == "server":
+        try:
+            with DiscoveryServer(out) as server:
+                qos = server_qos(args.qos, server.port, os.path.join(out, "qos_server.yaml"))
+                log(f"{name}: discovery server on {SERVER_ADDRESS}:{server.port}")
+                return fly(args, result, n, rate_hz, index, out, scenario, steps, sigma, qos)
+        except RuntimeError as e:
+            result["errors"].append(str(e))
+            return result
+    return fly(args, result, n, rate_hz, index, out, scenario, steps, sigma, args.qos)
+
+
+def fly(args, result, n, rate_hz, index, out, scenario, steps, sigma, qos):
+    """Runs the swarm of one configuration with the DDS settings `qos` and fills in `result`."""
     with open("/proc/loadavg", encoding="ascii") as f:
         result["loadavg_before"] = f.read().split()[:3]
     budget_s = args.startup_s + steps * sigma + TAIL_S
-    options = SwarmOptions(config=scenario, build=args.build, qos=args.qos, mode="realtime",
+    options = SwarmOptions(config=scenario, build=args.build, qos=qos, mode="realtime",
                            domain=args.domain + index, out=out, timeout_s=budget_s, spread_ticks=args.spread_ticks,
                            rt_priority=args.rt_priority, grace_s=STOP_GRACE_S, relay=args.relay)
     sampler = Sampler()
@@ -318,6 +405,8 @@ def summarize(result, sampler, swarm, start_ns, flight_s):
             "rss_mb_mean": sum(a["rss_mb_mean"] for a in agents) / len(agents),
             "rss_mb_max": max(a["rss_mb_max"] for a in agents),
         }
+        # CPU seconds per control tick: the mean agent's CPU over the flight, per tick it made.
+        res["agent"]["cpu_ms_per_tick"] = (res["agent"]["cpu_pct_mean"] / 100.0) / result["rate_hz"] * 1e3
     for role in ("netem", "ground", LAUNCHER):
         if role in per:
             res[role] = per[role]
@@ -358,7 +447,8 @@ def print_config(r):
     if "agent" in res:
         g = res["agent"]
         print(f"{'agent (x' + str(g['count']) + ')':<14}{g['cpu_pct_mean']:>12.1f}{g['cpu_pct_max']:>12.1f}"
-              f"{g['rss_mb_mean']:>13.1f}{g['rss_mb_max']:>12.1f}")
+              f"{g['rss_mb_mean']:>13.1f}{g['rss_mb_max']:>12.1f}"
+              f"   ({g['cpu_ms_per_tick']:.3f} ms CPU per tick)")
     for role in ("netem", "ground", LAUNCHER):
         if role in res:
             g = res[role]
@@ -407,21 +497,24 @@ def targets(results):
 
 def print_summary(results, tgts):
     print("\n== summary ==")
-    print(f"{'config':<12}{'relay':<13}{'miss %':>8}{'deliv %':>9}{'jit p50':>9}{'jit p99':>9}"
-          f"{'CPU% agent':>11}{'netem':>7}{'ground':>7}{'RSS MB agent':>13}{'netem':>7}{'ground':>7}"
+    print(f"{'config':<12}{'relay':<13}{'disc.':<7}{'miss %':>8}{'deliv %':>9}{'jit p50':>9}{'jit p99':>9}"
+          f"{'CPU% agent':>11}{'ms/tick':>8}{'netem':>7}{'ground':>7}{'RSS MB agent':>13}{'netem':>7}{'ground':>7}"
           f"{'load 1m':>9}")
     for r in results:
         a, res = r.get("agents") or {}, r.get("resources", {})
         ag, ne, gr = res.get("agent", {}), res.get("netem", {}), res.get("ground", {})
-        print(f"{r['name']:<12}{r.get('relay', '-'):<13}{fmt(a.get('deadline_miss_pct'), '.3f'):>8}"
+        print(f"{r['name']:<12}{r.get('relay', '-'):<13}{r.get('discovery', '-'):<7}"
+              f"{fmt(a.get('deadline_miss_pct'), '.3f'):>8}"
               f"{fmt(a.get('delivered_pct'), '.2f'):>9}"
               f"{fmt(a.get('jitter_p50_us_median'), '.0f'):>9}{fmt(a.get('jitter_p99_us_worst'), '.0f'):>9}"
-              f"{fmt(ag.get('cpu_pct_mean')):>11}{fmt(ne.get('cpu_pct_mean')):>7}{fmt(gr.get('cpu_pct_mean')):>7}"
+              f"{fmt(ag.get('cpu_pct_mean')):>11}{fmt(ag.get('cpu_ms_per_tick'), '.3f'):>8}"
+              f"{fmt(ne.get('cpu_pct_mean')):>7}{fmt(gr.get('cpu_pct_mean')):>7}"
               f"{fmt(ag.get('rss_mb_max')):>13}{fmt(ne.get('rss_mb_max')):>7}{fmt(gr.get('rss_mb_max')):>7}"
               f"{' '.join(r.get('loadavg_before', ['-'])[:1]):>9}")
     print("(miss % = ticks woken > 1 period late; deliv % = neighbour samples delivered of 2 N p per step; "
           "jitter in us: p50 of the median agent, p99 of the worst agent; CPU % mean per process over the "
-          "flight (agent: mean of the agents); RSS MB = peak VmHWM (agent: the largest); load 1m before the run)")
+          "flight (agent: mean of the agents); ms/tick = an agent's CPU ms per control tick; RSS MB = peak "
+          "VmHWM (agent: the largest); load 1m before the run)")
     for t in tgts:
         print(f"target {t['target']}: {t['config']} = {fmt(t['value'], '.3f')} -> {'met' if t['met'] else 'NOT met'}")
 
@@ -448,6 +541,10 @@ def main():
                     help="'off' runs with a copy of --qos whose DDS Security is off (Fast DDS 2.9's "
                          "handshakes between ~66 participants do not all finish on a loaded 2-core "
                          "host); 'qos' as the file says (default)")
+    ap.add_argument("--discovery", choices=("simple", "server"), default="simple",
+                    help="'server': a Fast DDS discovery server on 127.0.0.1 per configuration, every "
+                         "process its client (needs --security off); 'simple': as the QoS file says "
+                         "(default)")
     ap.add_argument("--json", help="write all results as JSON to this file")
     ap.add_argument("--work", help="directory for scenarios, logs and stats (default: a new temp dir)")
     args = ap.parse_args()
