@@ -202,6 +202,18 @@ TEST_F(ShmCleanupTest, TheFirstFreeParticipantIdSkipsPortsWithALockFile) {
   EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5, {}, 1), -1) << "none free up to max_id";
 }
 
+TEST_F(ShmCleanupTest, AHostCanHoldMoreThan120Participants) {
+  // 128 agents, netem and the ground station: ids 0..119 taken (domain 5: 8660 + 2k), the next
+  // one is 120, whose ports (8900, 8901) lie in domain 6's range.
+  for (int k = 0; k < 120; ++k)
+    Touch(dir_ / ("fastrtps_port" + std::to_string(8660 + 2 * k) + "_el"));
+  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), 120);
+  for (int k = 120; k <= kMaxShmParticipantId; ++k) {
+    Touch(dir_ / ("fastrtps_port" + std::to_string(8660 + 2 * k) + "_el"));
+  }
+  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), -1);
+}
+
 TEST_F(ShmCleanupTest, AMissingDirectoryGivesAnEmptyReport) {
   const ShmCleanupReport r = RemoveStaleShmFiles(dir_ / "nope", kNoMinAge);
   EXPECT_TRUE(r.removed.empty());

@@ -60,12 +60,20 @@ struct ShmPortNumbers {
   int offset_user_unicast = 11;
 };
 
+/// Participant ids a swarm on one host may take. Ids from 120 on have ports in the next domain's
+/// range (domain_gain 250 / participant_gain 2, less the offsets), so a swarm of more than 120
+/// participants in domain d must leave domain d + 1 unused on that host. With -1 (none free), Fast
+/// DDS picks an id itself, counting from 0 in each process, and a 121st participant (the ground
+/// station of 128 agents, the last to start) then announced ports another participant owned and
+/// matched nobody.
+inline constexpr int kMaxShmParticipantId = 239;
+
 /// The lowest participant id, 0..max_id, neither of whose unicast ports in `dir` has a lock file
 /// (`_el`/`_sl`), or -1. Fast DDS's own choice reuses a dead listener's port, whose lock is free;
 /// a live sender that cached that port (and missed the death) then writes into the one the new
 /// participant replaced, and never reaches it. A port without a lock file (closed cleanly) is
 /// fine to reuse. Never throws.
 int FirstShmParticipantIdFree(const std::filesystem::path& dir, int domain_id,
-                              const ShmPortNumbers& ports = {}, int max_id = 119);
+                              const ShmPortNumbers& ports = {}, int max_id = kMaxShmParticipantId);
 
 }  // namespace skein::dds
