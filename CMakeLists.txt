@@ -55,6 +55,7 @@ add_library(skein_core
   common/src/core/error_system.cc
   common/src/core/stability.cc
   common/src/core/delay_margin.cc
+  common/src/core/ring_delay_radius.cc
   common/src/core/mean_square.cc
   common/src/core/mean_square_ring.cc
   common/src/core/lyapunov.cc
@@ -169,6 +170,7 @@ set(SKEIN_TEST_SOURCES
   tests/core/stability_test.cc
   tests/core/spectral_bound_test.cc
   tests/core/delay_margin_test.cc
+  tests/core/ring_delay_radius_test.cc
   tests/core/mean_square_test.cc
   tests/core/mean_square_ring_test.cc
   tests/core/paper_reproduction_test.cc
