@@ -30,9 +30,10 @@ struct RingDelayRadius {
 /// The compact characteristic polynomial z^S det M(z) (S = sum of the lags read) is monic of
 /// degree S + 2N, so the number of companion eigenvalues with |z| > r is 2N - wind_r(det M).
 /// The winding number is sampled on the upper half circle (the coefficients are real), from
-/// 2N + S points, each interval bisected while its argument change exceeds pi/4; it is not a
-/// proof (two zeros within one interval of the circle and of each other could cancel), which the
-/// result's users say.
+/// max(256, 2 (2N + S)) intervals, each bisected while its argument change, the change the
+/// end slopes predict, or ln|det| moves by too much; it is not a proof (zeros very close to the
+/// circle and to each other could hide in one interval), so a radius counts as converged only if
+/// a zero verified by secant lies within the tolerance of the counted upper end.
 class RingDelayRadiusSolver {
  public:
   RingDelayRadiusSolver(const Topology& topology, const Gains& gains, double sigma_s);
