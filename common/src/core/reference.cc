@@ -45,38 +45,20 @@ void ReferenceModel::FillAll(std::int64_t step, std::vector<Reference>* out) con
 
 namespace {
 
-// The circle without deployment trajectories, Combine() written out component by component so
-// that no temporary goes through the stack (GCC kept the Vec3s in memory and looped over the
-// axes): the same operations on the same operands, so the same bits. P_z = 0 for every agent and
-// step, so r_vz = (0 - 0) / sigma is computed once (the same operation on the same operands).
-template <bool kPrinted>
-__attribute__((always_inline)) inline void FillCircleLoop(const Formation& formation,
-                                                          double sigma_s, const CirclePhase& now,
-                                                          const CirclePhase& other, int begin,
-                                                          int end, Reference* out) {
-  const double vel_z = (0.0 - 0.0) / sigma_s;
-  for (int i = begin; i < end; ++i) {
-    const Vec3 p_now = formation.Position(i, now);
-    const Vec3 p_other = formation.Position(i, other);
-    const double d_x = kPrinted ? p_now[0] - p_other[0] : p_other[0] - p_now[0];
-    const double d_y = kPrinted ? p_now[1] - p_other[1] : p_other[1] - p_now[1];
-    Reference& r = out[i];
-    r.pos[0] = p_now[0];
-    r.pos[1] = p_now[1];
-    r.pos[2] = 0.0;
-    r.vel[0] = d_x / sigma_s;
-    r.vel[1] = d_y / sigma_s;
-    r.vel[2] = vel_z;
-  }
-}
-
+// The circle without deployment trajectories, Combine() written out so that it vectorises over
+// agents: the same operations on the same operands, so the same bits.
 SKEIN_FLOAT_CLONES
 void FillCircle(const Formation& formation, bool printed, double sigma_s, const CirclePhase& now,
                 const CirclePhase& other, int begin, int end, Reference* out) {
-  if (printed) {
-    FillCircleLoop<true>(formation, sigma_s, now, other, begin, end, out);
-  } else {
-    FillCircleLoop<false>(formation, sigma_s, now, other, begin, end, out);
+  for (int i = begin; i < end; ++i) {
+    const Vec3 p_now = formation.Position(i, now);
+    const Vec3 p_other = formation.Position(i, other);
+    Reference r;
+    r.pos = p_now;
+    for (int a = 0; a < 3; ++a) {
+      r.vel[a] = printed ? (p_now[a] - p_other[a]) / sigma_s : (p_other[a] - p_now[a]) / sigma_s;
+    }
+    out[i] = r;
   }
 }
 

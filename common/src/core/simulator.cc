@@ -33,47 +33,26 @@ std::vector<AgentState> MakeInitialStates(const SwarmSpec& spec) {
   return out;
 }
 
-// The 4-lane helpers below pass vectors by value; they have internal linkage, so the AVX argument
-// ABI that -Wpsabi warns about never crosses a library boundary.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
 namespace {
-
-// An error term (or a control input) as one 4-lane vector: the three axes and an unused lane 3
-// (zero), so that the consensus loop does each neighbour's three axes with one subtract, one add
-// and one select. Each lane is the scalar IEEE operation of controller.h, so the same bits.
-using Lanes = double __attribute__((vector_size(32)));
-using LaneMask = std::int64_t __attribute__((vector_size(32)));
-struct alignas(32) Term {
-  Lanes v;
-};
-
-inline Term ToTerm(const Vec3& s) { return Term{Lanes{s[0], s[1], s[2], 0.0}}; }
-
-// CalcErrorTerm (controller.h) lane by lane.
-inline Term CalcErrorTermLanes(const Gains& k, const AgentState& xi, const Reference& r) {
-  const Lanes pos{xi.pos[0], xi.pos[1], xi.pos[2], 0.0};
-  const Lanes vel{xi.vel[0], xi.vel[1], xi.vel[2], 0.0};
-  const Lanes rpos{r.pos[0], r.pos[1], r.pos[2], 0.0};
-  const Lanes rvel{r.vel[0], r.vel[1], r.vel[2], 0.0};
-  return Term{k.k1 * (pos - rpos) + k.k2 * (vel - rvel)};
-}
 
 // AddConsensusTerm (controller.h) with the select done on the bits, so that the compiler cannot
 // turn it into a branch on w_ij: the same result, u + (s_j - s_i) if w_ij else u unchanged.
-// keep_sum is all ones (w_ij = 1) or all zeros in every lane.
-inline Lanes AddConsensusTermBranchless(Lanes s_i, Lanes s_j, LaneMask keep_sum, Lanes u) {
-  const Lanes sum = u + (s_j - s_i);
-  const LaneMask bits =
-      (std::bit_cast<LaneMask>(sum) & keep_sum) | (std::bit_cast<LaneMask>(u) & ~keep_sum);
-  return std::bit_cast<Lanes>(bits);
+inline void AddConsensusTermBranchless(const Vec3& s_i, const Vec3& s_j, bool w_ij, Vec3* u) {
+  const std::uint64_t keep_sum = std::uint64_t{0} - static_cast<std::uint64_t>(w_ij);
+#pragma GCC unroll 3
+  for (int a = 0; a < 3; ++a) {
+    const double sum = (*u)[a] + (s_j[a] - s_i[a]);
+    const auto bits = (std::bit_cast<std::uint64_t>(sum) & keep_sum) |
+                      (std::bit_cast<std::uint64_t>((*u)[a]) & ~keep_sum);
+    (*u)[a] = std::bit_cast<double>(bits);
+  }
 }
 
-// out[j] = CalcErrorTerm(gains, xi[j], r[j]) for j in [begin, end).
+// out[j] = CalcErrorTerm(gains, xi[j], r[j]) for j in [begin, end), vectorised over agents.
 SKEIN_FLOAT_CLONES
 void CalcErrorTerms(Gains gains, const AgentState* xi, const Reference* r, int begin, int end,
-                    Term* out) {
-  for (int j = begin; j < end; ++j) out[j] = CalcErrorTermLanes(gains, xi[j], r[j]);
+                    Vec3* out) {
+  for (int j = begin; j < end; ++j) out[j] = CalcErrorTerm(gains, xi[j], r[j]);
 }
 
 // out[i] = kappa Delta r_iv = (next[i].vel - now[i].vel) / sigma (ReferenceModel::Feedforward).
@@ -81,130 +60,8 @@ SKEIN_FLOAT_CLONES
 void CalcFeedforward(double sigma_s, const Reference* now, const Reference* next, int begin,
                      int end, Vec3* out) {
   for (int i = begin; i < end; ++i) {
-    const double f_x = (next[i].vel[0] - now[i].vel[0]) / sigma_s;
-    const double f_y = (next[i].vel[1] - now[i].vel[1]) / sigma_s;
-    const double f_z = (next[i].vel[2] - now[i].vel[2]) / sigma_s;
-    out[i][0] = f_x;
-    out[i][1] = f_y;
-    out[i][2] = f_z;
+    for (int a = 0; a < 3; ++a) out[i][a] = (next[i].vel[a] - now[i].vel[a]) / sigma_s;
   }
-}
-
-// What the update loop reads and writes for one replica and step (SimulatorEngine::Update).
-struct UpdateContext {
-  bool compensated = false;
-  Gains gains;
-  double sigma_s = 0.0;
-  const std::uint8_t* alive = nullptr;
-  const int* internal_delay = nullptr;
-  const int* channel_delay = nullptr;
-  const Reference* ref_now = nullptr;   // r(t)
-  const Reference* ref_next = nullptr;  // r(t + 1)
-  const Vec3* ff_now = nullptr;
-  const int* adj = nullptr;
-  const int* adj_edge = nullptr;
-  const int* adj_channel = nullptr;
-  const Topology* topology = nullptr;
-  // The reference ring (SimulatorEngine::RefsAt) and t, for r(t - tau) at any tau.
-  const std::vector<Reference>* ref_ring = nullptr;
-  std::int64_t ref_ring_size = 0;
-  std::int64_t t = 0;
-  // Per delay l = 0..tau_max: xi(t - l), r(t - l), the error terms (shared only), held or not.
-  const AgentState* const* xi_at = nullptr;
-  const Reference* const* ref_at = nullptr;
-  const Term* const* err_at = nullptr;
-  const std::uint8_t* valid = nullptr;
-  unsigned tau_max = 0;
-  const AgentState* xi = nullptr;
-  AgentState* xi_next = nullptr;
-  Term* err_next = nullptr;  // shared and compensated: s(xi(t + 1), r(t + 1))
-  Vec3* inputs = nullptr;
-  bool prefetch = false;  // prefetch the neighbours' terms (SimulatorEngine::scattered_)
-};
-
-// r_i(t - tau) as SimulatorEngine::RefsAt(t - tau)[i].
-inline const Reference& RefAtDelay(const UpdateContext& c, int tau, int i) {
-  const std::int64_t n = c.ref_ring_size;
-  return c.ref_ring[static_cast<std::size_t>(((c.t - tau) % n + n) % n)][i];
-}
-
-// How far ahead UpdateRange prefetches the neighbours' error terms (a few hundred cycles of work).
-constexpr int kPrefetchAgents = 4;
-
-// u(t) (Eq. 12) and xi(t + 1) (Eq. 1) for agents [i0, i1). kShared: error terms from c.err_at,
-// else made here per sample against r_j(t - l) (compensated) or r_j(t).
-template <bool kShared, bool kPrefetch>
-__attribute__((always_inline)) inline void UpdateRange(const UpdateContext& c, int i0, int i1) {
-  const bool compensated = c.compensated;
-  const Gains gains = c.gains;
-  const unsigned tau_max = c.tau_max;
-  const std::uint8_t* valid = c.valid;
-  // The error term of sample xi_j(t - l): shared, or made here.
-  const auto term = [&](int l, int j) -> Lanes {
-    if constexpr (kShared) {
-      return c.err_at[l][j].v;
-    } else {
-      const Reference& r = compensated ? c.ref_at[l][j] : c.ref_now[j];
-      return CalcErrorTermLanes(gains, c.xi_at[l][j], r).v;
-    }
-  };
-  const Topology& topology = *c.topology;
-  for (int i = i0; i < i1; ++i) {
-    if constexpr (kShared && kPrefetch) {
-      // On a graph without locality (random regular) the neighbours' terms are scattered over
-      // tau_m + 1 arrays larger than L2: ask for those of agent i + kPrefetchAgents now.
-      if (i + kPrefetchAgents < i1) {
-        const int ip = i + kPrefetchAgents;
-        const int kp1 = topology.adjacency_offset(ip + 1);
-        for (int k = topology.adjacency_offset(ip); k < kp1; ++k) {
-          const auto tau = static_cast<unsigned>(c.channel_delay[c.adj_channel[k]]);
-          __builtin_prefetch(&c.err_at[tau <= tau_max ? tau : 0U][c.adj[k]]);
-        }
-      }
-    }
-    const int tau_ii = c.internal_delay[i];
-    const bool self_held = static_cast<unsigned>(tau_ii) <= tau_max && valid[tau_ii] != 0;
-    // A sample that is not held counts as the zero state (as the agents' StateHistory does).
-    const Lanes s_i =
-        self_held ? term(tau_ii, i)
-                  : CalcErrorTermLanes(gains, AgentState{},
-                                       compensated ? RefAtDelay(c, tau_ii, i) : c.ref_now[i])
-                        .v;
-    // StartControlInput (controller.h) lane by lane.
-    Lanes u = ToTerm(c.ff_now[i]).v - s_i;
-    const int k0 = topology.adjacency_offset(i), k1 = topology.adjacency_offset(i + 1);
-    for (int k = k0; k < k1; ++k) {
-      const int j = c.adj[k];
-      const auto tau_ji = static_cast<unsigned>(c.channel_delay[c.adj_channel[k]]);
-      const unsigned in_range = tau_ji <= tau_max ? 1U : 0U;
-      const unsigned l = in_range != 0 ? tau_ji : 0U;
-      // w_ij: alive and held. Bitwise, not &&: alive is a coin flip per step, and a branch on it
-      // would mispredict about a third of the time.
-      const auto w_ij =
-          static_cast<std::int64_t>((in_range & valid[l] & c.alive[c.adj_edge[k]]) != 0);
-      const std::int64_t keep = std::int64_t{0} - w_ij;
-      u = AddConsensusTermBranchless(s_i, term(static_cast<int>(l), j), LaneMask{} + keep, u);
-    }
-    const Vec3 u_i{u[0], u[1], u[2]};
-    c.inputs[i] = u_i;
-    c.xi_next[i] = StepModel(c.xi[i], u_i, c.sigma_s);
-    if constexpr (kShared) {
-      if (compensated) c.err_next[i] = CalcErrorTermLanes(gains, c.xi_next[i], c.ref_next[i]);
-    }
-  }
-}
-
-SKEIN_FLOAT_CLONES
-void UpdateRangeShared(const UpdateContext& c, int i0, int i1) {
-  if (c.prefetch) {
-    UpdateRange<true, true>(c, i0, i1);
-  } else {
-    UpdateRange<true, false>(c, i0, i1);
-  }
-}
-SKEIN_FLOAT_CLONES
-void UpdateRangePerSample(const UpdateContext& c, int i0, int i1) {
-  UpdateRange<false, false>(c, i0, i1);
 }
 
 }  // namespace
@@ -237,7 +94,7 @@ class SimulatorEngine {
     std::vector<std::int64_t> ring_step;
     // Error terms: with compensation s(xi(s), r(s)) per ring slot; without, s(xi(t - l), r(t))
     // for l = 0..tau_m (remade each step). Empty if the step computes them per neighbour.
-    std::vector<std::vector<Term>> err;
+    std::vector<std::vector<Vec3>> err;
     std::vector<Vec3> inputs;
     NetworkRealization realization;
   };
@@ -264,10 +121,6 @@ class SimulatorEngine {
   int tau_m_;
   bool compensated_;
   bool shared_terms_;  // error terms computed once per (agent, delay), else per neighbour
-  // Neighbours far apart in index (mean |i - j| > kLocalSpan), so that the update loop's reads of
-  // their terms miss the cache and are worth prefetching (a random graph, not a ring).
-  bool scattered_ = false;
-  static constexpr double kLocalSpan = 64.0;
   std::int64_t step_ = 0;
   std::vector<std::vector<Reference>> ref_ring_;  // r(s) for s in [t - tau_m - 1, t + 1]
   std::vector<Vec3> ff_ring_[2];  // kappa Delta r_v(s) for s = t (slot t & 1) and t + 1
@@ -295,13 +148,6 @@ SimulatorEngine::SimulatorEngine(const SwarmSpec& spec, const std::vector<std::u
       adj_channel_.push_back(Topology::ChannelId(ne[k], nb[k], i));
     }
   }
-  double span = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const int* nb = topology_.neighbours_begin(i);
-    for (int k = 0; k < topology_.degree(i); ++k) span += std::abs(nb[k] - i);
-  }
-  scattered_ =
-      !adj_channel_.empty() && span / static_cast<double>(adj_channel_.size()) > kLocalSpan;
   for (std::int64_t s = -tau_m_; s <= 1; ++s) reference_.FillAll(s, &RefSlot(s));
   for (std::vector<Reference>& slot : ref_ring_) slot.resize(n);
   for (std::vector<Vec3>& slot : ff_ring_) slot.resize(n);
@@ -325,14 +171,14 @@ SimulatorEngine::SimulatorEngine(const SwarmSpec& spec, const std::vector<std::u
       rep.ring_step[Slot(s)] = s;
     }
     if (shared_terms_) {
-      rep.err.assign(compensated_ ? slots : slots - 1, std::vector<Term>(n));
+      rep.err.assign(compensated_ ? slots : slots - 1, std::vector<Vec3>(n));
     }
     if (compensated_) {
       // s(xi(s), r(s)) for the steps a delay can reach (s >= -tau_m).
       for (std::int64_t s = -tau_m_; s <= 0; ++s) {
         const std::vector<Reference>& r = RefsAt(s);
         for (int i = 0; i < n; ++i) {
-          rep.err[Slot(s)][i] = CalcErrorTermLanes(spec_.gains, rep.ring[Slot(s)][i], r[i]);
+          rep.err[Slot(s)][i] = CalcErrorTerm(spec_.gains, rep.ring[Slot(s)][i], r[i]);
         }
       }
     }
@@ -361,9 +207,9 @@ void SimulatorEngine::DrawAndPrepare(Replica& rep, int part) {
   const int i0 = PartBegin(part), i1 = PartBegin(part + 1);
   for (int l = 0; l <= tau_m_; ++l) {
     const std::size_t slot = Slot(t - l);
-    Term* out = rep.err[l].data();
+    Vec3* out = rep.err[l].data();
     if (rep.ring_step[slot] != t - l) {  // not held (never, with the constant initial function)
-      for (int j = i0; j < i1; ++j) out[j] = CalcErrorTermLanes(gains, AgentState{}, ref_now[j]);
+      for (int j = i0; j < i1; ++j) out[j] = CalcErrorTerm(gains, AgentState{}, ref_now[j]);
       continue;
     }
     CalcErrorTerms(gains, rep.ring[slot].data(), ref_now, i0, i1, out);
@@ -376,45 +222,36 @@ void SimulatorEngine::DrawAndPrepare(Replica& rep, int part) {
 template <bool kShared>
 void SimulatorEngine::Update(Replica& rep, int part) {
   const std::int64_t t = step_;
-  UpdateContext c;
-  c.compensated = compensated_;
-  c.gains = spec_.gains;
-  c.sigma_s = spec_.sigma_s;
-  c.alive = rep.realization.link_alive.data();
-  c.internal_delay = rep.realization.internal_delay.data();
-  c.channel_delay = rep.realization.channel_delay.data();
-  c.ref_now = RefsAt(t).data();
-  c.ref_next = RefsAt(t + 1).data();
-  c.ff_now = ff_ring_[t & 1].data();
-  c.adj = topology_.neighbours_begin(0);
-  c.adj_edge = topology_.neighbour_edges_begin(0);
-  c.adj_channel = adj_channel_.data();
-  c.topology = &topology_;
-  c.ref_ring = ref_ring_.data();
-  c.ref_ring_size = static_cast<std::int64_t>(ref_ring_.size());
-  c.t = t;
-  // Per delay l = 0..tau_m: is xi(t - l) held, and where its states, references and error terms
-  // are.
+  const int i0 = PartBegin(part), i1 = PartBegin(part + 1);
+  const std::size_t slots = rep.ring.size();
+  const bool compensated = compensated_;
+  const Gains gains = spec_.gains;
+  const double sigma_s = spec_.sigma_s;
+  const std::uint8_t* alive = rep.realization.link_alive.data();
+  const int* internal_delay = rep.realization.internal_delay.data();
+  const int* channel_delay = rep.realization.channel_delay.data();
+  const Reference* ref_now = RefsAt(t).data();
+  const Reference* ref_next = RefsAt(t + 1).data();
+  const Vec3* ff_now = ff_ring_[t & 1].data();
+  const int* adj = topology_.neighbours_begin(0);
+  const int* adj_edge = topology_.neighbour_edges_begin(0);
+  const int* adj_channel = adj_channel_.data();
+  // Per delay l = 0..tau_m: is xi(t - l) held, and where its states and error terms are.
   constexpr int kMaxInline = 16;
   std::vector<const AgentState*> heap_xi;
-  std::vector<const Reference*> heap_ref;
-  std::vector<const Term*> heap_err;
+  std::vector<const Vec3*> heap_err;
   std::vector<std::uint8_t> heap_valid;
   const AgentState* inline_xi[kMaxInline];
-  const Reference* inline_ref[kMaxInline];
-  const Term* inline_err[kMaxInline];
+  const Vec3* inline_err[kMaxInline];
   std::uint8_t inline_valid[kMaxInline];
   const AgentState** xi_at = inline_xi;
-  const Reference** ref_at = inline_ref;
-  const Term** err_at = inline_err;
+  const Vec3** err_at = inline_err;
   std::uint8_t* valid = inline_valid;
   if (tau_m_ + 1 > kMaxInline) {
     heap_xi.resize(tau_m_ + 1);
-    heap_ref.resize(tau_m_ + 1);
     heap_err.resize(tau_m_ + 1);
     heap_valid.resize(tau_m_ + 1);
     xi_at = heap_xi.data();
-    ref_at = heap_ref.data();
     err_at = heap_err.data();
     valid = heap_valid.data();
   }
@@ -422,25 +259,48 @@ void SimulatorEngine::Update(Replica& rep, int part) {
     const std::size_t slot = Slot(t - l);
     valid[l] = rep.ring_step[slot] == t - l;
     xi_at[l] = rep.ring[slot].data();
-    ref_at[l] = RefsAt(t - l).data();
     err_at[l] =
-        kShared ? rep.err[compensated_ ? slot : static_cast<std::size_t>(l)].data() : nullptr;
+        kShared ? rep.err[compensated ? slot : static_cast<std::size_t>(l)].data() : nullptr;
   }
-  c.xi_at = xi_at;
-  c.ref_at = ref_at;
-  c.err_at = err_at;
-  c.valid = valid;
-  c.tau_max = static_cast<unsigned>(tau_m_);
-  c.xi = rep.ring[Slot(t)].data();
-  c.xi_next = rep.ring[Slot(t + 1)].data();
-  c.err_next = kShared && compensated_ ? rep.err[Slot(t + 1)].data() : nullptr;
-  c.inputs = rep.inputs.data();
-  c.prefetch = scattered_;
-  const int i0 = PartBegin(part), i1 = PartBegin(part + 1);
-  if constexpr (kShared) {
-    UpdateRangeShared(c, i0, i1);
-  } else {
-    UpdateRangePerSample(c, i0, i1);
+  const auto tau_max = static_cast<unsigned>(tau_m_);
+  const AgentState* xi = rep.ring[Slot(t)].data();
+  AgentState* xi_next = rep.ring[Slot(t + 1)].data();
+  Vec3* err_next = kShared && compensated ? rep.err[Slot(t + 1)].data() : nullptr;
+  Vec3* inputs = rep.inputs.data();
+  (void)slots;
+  // The error term of sample xi_j(t - l): shared, or made here against r_j(t - l) or r_j(t).
+  const auto term = [&](int l, int j) -> Vec3 {
+    if constexpr (kShared) {
+      return err_at[l][j];
+    } else {
+      const Reference& r = compensated ? RefsAt(t - l)[j] : ref_now[j];
+      return CalcErrorTerm(gains, xi_at[l][j], r);
+    }
+  };
+  for (int i = i0; i < i1; ++i) {
+    const int tau_ii = internal_delay[i];
+    const bool self_held = static_cast<unsigned>(tau_ii) <= tau_max && valid[tau_ii] != 0;
+    // A sample that is not held counts as the zero state (as the agents' StateHistory does).
+    const Vec3 s_i = self_held ? term(tau_ii, i)
+                               : CalcErrorTerm(gains, AgentState{},
+                                               compensated ? RefsAt(t - tau_ii)[i] : ref_now[i]);
+    Vec3 u = StartControlInput(s_i, ff_now[i]);
+    const int k0 = topology_.adjacency_offset(i), k1 = topology_.adjacency_offset(i + 1);
+    for (int k = k0; k < k1; ++k) {
+      const int j = adj[k];
+      const auto tau_ji = static_cast<unsigned>(channel_delay[adj_channel[k]]);
+      const unsigned in_range = tau_ji <= tau_max ? 1U : 0U;
+      const unsigned l = in_range != 0 ? tau_ji : 0U;
+      // w_ij: alive and held. Bitwise, not &&: alive is a coin flip per step, and a branch on it
+      // would mispredict about a third of the time.
+      const bool w_ij = (in_range & valid[l] & alive[adj_edge[k]]) != 0;
+      AddConsensusTermBranchless(s_i, term(static_cast<int>(l), j), w_ij, &u);
+    }
+    inputs[i] = u;
+    xi_next[i] = StepModel(xi[i], u, sigma_s);
+    if constexpr (kShared) {
+      if (compensated) err_next[i] = CalcErrorTerm(gains, xi_next[i], ref_next[i]);
+    }
   }
 }
 
