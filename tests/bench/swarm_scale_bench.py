@@ -51,7 +51,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.abspath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, os.path.join(SOURCE, "ground_station"))
 
-from skein_launch import Interrupted, SwarmOptions, commands, recording, run_swarm, tools  # noqa: E402
+from skein_launch import Interrupted, SwarmOptions, commands, pki, recording, run_swarm, tools  # noqa: E402
 from skein_launch.supervisor import STOP_SIGNALS, signal_name  # noqa: E402
 
 CLK_TCK = os.sysconf("SC_CLK_TCK")
@@ -205,12 +205,11 @@ def free_udp_port():
 
 def server_qos(qos_path, port, out_path):
     """A copy of the QoS file whose processes are clients of the server at SERVER_ADDRESS:port."""
-    with open(qos_path, encoding="utf-8") as f:
-        qos = yaml.safe_load(f) or {}
-    sec = qos.get("security", {})
-    if sec is not False and sec != "off" and (not isinstance(sec, dict) or sec.get("enabled", True)):
+    if pki.security_of(qos_path)[0]:
         sys.exit("swarm_scale_bench: --discovery server needs --security off (the server cannot "
                  "authenticate yet; README, 'Deploying')")
+    with open(qos_path, encoding="utf-8") as f:
+        qos = yaml.safe_load(f) or {}
     qos["discovery"] = {"mode": "server", "server": SERVER_ADDRESS, "port": port, "server_id": 0}
     if qos.get("transport", "shm") == "shm":
         qos["transport"] = "both"  # SHM for the data, UDPv4 to reach the server

@@ -203,8 +203,8 @@ INSTANTIATE_TEST_SUITE_P(
 // An independent step written the plain way: full state history, the draws of NetworkProcess,
 // CalcControlInput over the alive neighbours (controller.h, as the agents call it) and StepModel.
 // The simulator shares error terms between neighbours; this one makes every term from its
-// sample, so agreement checks that sharing changed no bit. The 600-agent random 6-regular graph
-// has neighbours far apart in index, so it also takes the update loop's prefetching path.
+// sample, so agreement checks that sharing changed no bit. Besides the 9-agent complete graph, a
+// 600-agent random 6-regular one: neighbours far apart in index, and many steps' terms shared.
 TEST(SimulatorTest, EqualsAPlainStepBitForBit) {
   for (const bool scattered : {false, true}) {
     for (const bool compensated : {false, true}) {
