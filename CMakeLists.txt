@@ -171,6 +171,7 @@ set(SKEIN_TEST_SOURCES
   tests/core/spectral_bound_test.cc
   tests/core/delay_margin_test.cc
   tests/core/ring_delay_radius_test.cc
+  tests/core/delay_margin_ring_test.cc
   tests/core/mean_square_test.cc
   tests/core/mean_square_ring_test.cc
   tests/core/paper_reproduction_test.cc

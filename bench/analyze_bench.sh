@@ -11,9 +11,9 @@
 #   REPS           repetitions (default 3); the table shows medians
 #   GENERAL_MAX_N  run the --general-path peer only up to this N (default 64: at N = 64 it takes
 #                  about 100 s, at N = 256 far longer)
-#   RING256_TAU_CAP  --tau-cap for the 256-ring (default 1): the constant-delay search there still
-#                  takes dense eigenvalues of 256 (tau + 2)-dimensional companions (random samples),
-#                  minutes per step of tau from tau = 3; the mean-square scan runs to 12 as always
+#   RING256_TAU_CAP  --tau-cap for the 256-ring (default 8, the tool's default: the ring path,
+#                  RingDelayRadiusSolver, takes about 22 s for the whole scan; before it, dense
+#                  eigenvalues took minutes per tau from tau = 3); the mean-square scan runs to 12
 #   PIN_CPU        if set, runs under `taskset -c $PIN_CPU`
 set -euo pipefail
 
@@ -22,7 +22,7 @@ root="$(cd "$here/.." && pwd)"
 analyze="${1:-${SKEIN_ANALYZE:-$root/build/skein-analyze}}"
 reps="${REPS:-3}"
 general_max_n="${GENERAL_MAX_N:-64}"
-ring256_tau_cap="${RING256_TAU_CAP:-1}"
+ring256_tau_cap="${RING256_TAU_CAP:-8}"
 pin=()
 if [[ -n "${PIN_CPU:-}" ]]; then pin=(taskset -c "$PIN_CPU"); fi
 if [[ ! -x "$analyze" ]]; then

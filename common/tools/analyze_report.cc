@@ -97,7 +97,10 @@ json MarginToJson(const std::vector<Edge>& edges, const DelayMarginResult& m) {
                        {"canonical_assignments", v.canonical_assignments},
                        {"evaluated", v.evaluated},
                        {"worst_structured_rho", v.worst_structured_rho},
-                       {"worst_rho", v.worst_rho}});
+                       {"worst_rho", v.worst_rho},
+                       {"winding_verdicts", v.winding_verdicts},
+                       {"ring_fallbacks", v.ring_fallbacks},
+                       {"ring_radii", v.ring_radii}});
   }
   return {{"margin", m.margin},
           {"cap_hit", m.cap_hit},

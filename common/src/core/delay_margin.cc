@@ -6,11 +6,14 @@
 #include <functional>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "skein/core/random.h"
+#include "skein/core/ring_delay_radius.h"
 
 namespace skein::core {
 namespace {
@@ -25,6 +28,13 @@ constexpr int kFastDegreeLimit = 40;
 // r * (1 - kCertifyMargin); the margin absorbs rounding in the coefficients (measured root-radius
 // errors reach 1e-6 relative for clustered roots at degree 20-44, so 1e-4 leaves a wide margin).
 constexpr double kCertifyMargin = 1e-4;
+// Cost model of RingDelayRadiusSolver in the flop units of Cost (measured at N = 256 against dense
+// eigenvalues of dimension 515: 1.2 s; a winding count 0.11-0.2 s, a Radius to 1e-10 14-20
+// counts): per count about 6 determinant evaluations per initial interval of the grid
+// max(256, 2 degree), each about 240 flops per agent.
+constexpr double kRingFlopsPerAgentEval = 240.0;
+constexpr double kRingEvalsPerInterval = 6.0;
+constexpr double kRingCountsPerRadius = 18.0;
 
 double Power(double base, int exponent) {
   double r = 1.0;
@@ -94,6 +104,29 @@ class Evaluator {
 
   int Degree(const ConstantDelays& d) const { return n_ * (d.MaxDelay() + 2); }
 
+  // Switches on the ring path (RingDelayRadiusSolver) if the topology is a ring; false otherwise.
+  bool UseRingSolver(double rel_tol, bool radius_by_cost) {
+    ring_.emplace(topology_, gains_, sigma_);
+    if (!ring_->ok()) ring_.reset();
+    ring_rel_tol_ = rel_tol;
+    ring_radius_by_cost_ = radius_by_cost;
+    return ring_.has_value();
+  }
+  bool ring() const { return ring_.has_value(); }
+
+  // What the ring path did since the last call (winding verdicts, dense fallbacks).
+  struct RingStats {
+    std::int64_t winding = 0;    // "rho below the threshold" settled by a winding count alone
+    std::int64_t fallbacks = 0;  // count unreliable (-1) or Radius not converged: dense instead
+    std::int64_t radii = 0;      // Radius calls
+  };
+  RingStats TakeRingStats() const { return std::exchange(ring_stats_, RingStats{}); }
+
+  // True if Rho is exact without eigenvalues of a large companion (the per-mode reduction).
+  bool PerMode(const ConstantDelays& d) const {
+    return structured_ && IsUniform(d) && RegularModes() != nullptr;
+  }
+
   Eigen::MatrixXd Companion(const ConstantDelays& d) const {
     const int big_l = d.MaxDelay();
     const int dim = n_ * (big_l + 2);
@@ -123,8 +156,16 @@ class Evaluator {
   //    per mode a companion of size max(a, b) + 2 (on a ring mu = 2 cos(2 pi s / N));
   //  - otherwise the compact companion, which keeps of agent j only the lags that are read
   //    (CompactCompanion); the lags nobody reads form a nilpotent block of the full companion.
+  //  - on the ring path, RingDelayRadiusSolver::Radius where the cost model puts it below the
+  //    compact companion's eigenvalues, if it converged.
   double Rho(const ConstantDelays& d) const {
-    if (structured_ && IsUniform(d) && RegularModes() != nullptr) return RhoPerMode(d);
+    if (PerMode(d)) return RhoPerMode(d);
+    if (ring_ && (!ring_radius_by_cost_ || RingRadiusCost(d) < DenseCost(CompactDimension(d)))) {
+      const RingDelayRadius r = ring_->Radius(d, ring_rel_tol_);
+      ++ring_stats_.radii;
+      if (r.converged) return r.rho;
+      ++ring_stats_.fallbacks;
+    }
     const Eigen::MatrixXd f = structured_ ? CompactCompanion(d) : Companion(d);
     Eigen::EigenSolver<Eigen::MatrixXd> es(f, /*computeEigenvectors=*/false);
     return es.eigenvalues().cwiseAbs().maxCoeff();
@@ -132,12 +173,24 @@ class Evaluator {
 
   // The reduced companion on the state [x_j(t+1), x_j(t), ..., x_j(t - D_j)] per agent j, with
   // D_j the largest delay with which x_j is read (by j itself or through a channel j -> i).
-  Eigen::MatrixXd CompactCompanion(const ConstantDelays& d) const {
-    std::vector<int> offset(n_ + 1, 0), lags(n_, 0);
+  std::vector<int> ReadLags(const ConstantDelays& d) const {
+    std::vector<int> lags(n_, 0);
     for (int i = 0; i < n_; ++i) {
       lags[i] = std::max(lags[i], d.internal[i]);
       for (const Neighbour& nb : in_[i]) lags[nb.j] = std::max(lags[nb.j], d.channel[nb.channel]);
     }
+    return lags;
+  }
+  // Dimension of CompactCompanion: sum over agents of (D_j + 2).
+  int CompactDimension(const ConstantDelays& d) const {
+    int dim = 0;
+    for (const int l : ReadLags(d)) dim += l + 2;
+    return dim;
+  }
+
+  Eigen::MatrixXd CompactCompanion(const ConstantDelays& d) const {
+    std::vector<int> offset(n_ + 1, 0);
+    const std::vector<int> lags = ReadLags(d);
     for (int j = 0; j < n_; ++j) offset[j + 1] = offset[j] + lags[j] + 2;
     const int dim = offset[n_];
     Eigen::MatrixXd f = Eigen::MatrixXd::Zero(dim, dim);
@@ -262,7 +315,9 @@ class Evaluator {
     return coeffs;
   }
 
-  // The exact rho if it may be >= r; -1 if certified below r.
+  // The exact rho if it may be >= r; -1 if certified below r. On the ring path (beyond the
+  // Schur–Cohn degrees and the per-mode reduction) "below r" may rest on a winding count of
+  // RingDelayRadiusSolver instead (counted in the ring stats: not a proof).
   double RhoIfAtLeast(const ConstantDelays& d, double r) const {
     if (Degree(d) <= kFastDegreeLimit) {
       const Eigen::VectorXd c = CharPoly(d);
@@ -270,13 +325,30 @@ class Evaluator {
       if (std::abs(c[c.size() - 1] - 1.0) < 1e-9 && IsSchurStable(c, r * (1.0 - kCertifyMargin))) {
         return -1.0;
       }
+    } else if (ring_ && !PerMode(d)) {
+      const int outside = ring_->CountOutside(d, r);
+      if (outside == 0) {
+        ++ring_stats_.winding;
+        return -1.0;
+      }
+      if (outside < 0) ++ring_stats_.fallbacks;  // then Rho decides
     }
     const double rho = Rho(d);
     return rho >= r ? rho : -1.0;
   }
 
+  static double DenseCost(int dim) { return 25.0 * Power(dim, 3); }
+  // One winding count of the ring solver for a compact characteristic degree (see the constants).
+  double RingCountCost(int degree) const {
+    return kRingEvalsPerInterval * std::max(256, 2 * degree) * n_ * kRingFlopsPerAgentEval;
+  }
+  double RingRadiusCost(const ConstantDelays& d) const {
+    return kRingCountsPerRadius * RingCountCost(CompactDimension(d));
+  }
+
   // Rough flop estimate of one RhoIfAtLeast call (for the sampling budget).
   double Cost(int degree) const {
+    if (ring_ && degree > kFastDegreeLimit) return RingCountCost(degree);
     if (degree <= kFastDegreeLimit) {
       const double m = degree + 1;
       return 0.5 * m * (8.0 * n_ * n_ * n_ + 16.0 * n_ * n_) + 8.0 * m * m + 4.0 * degree * degree;
@@ -294,6 +366,10 @@ class Evaluator {
   mutable bool modes_checked_ = false;
   mutable bool has_modes_ = false;
   mutable std::vector<double> modes_;
+  std::optional<RingDelayRadiusSolver> ring_;
+  double ring_rel_tol_ = 1e-10;
+  bool ring_radius_by_cost_ = true;
+  mutable RingStats ring_stats_;
 
   const std::vector<Complex>& Twiddles(int m) const {
     if (static_cast<int>(twiddles_.size()) <= m) twiddles_.resize(m + 1);
@@ -651,7 +727,10 @@ std::string DelayClassName(DelayClass c) {
 DelayMarginResult CalcConstantDelayMargin(const Topology& topology, const Gains& gains,
                                           double sigma_s, DelayClass delay_class,
                                           const DelayMarginOptions& options) {
-  const Evaluator eval(topology, gains, sigma_s, options.use_structure);
+  Evaluator eval(topology, gains, sigma_s, options.use_structure);
+  if (options.use_structure && topology.num_agents() >= options.ring_solver_min_agents) {
+    eval.UseRingSolver(options.ring_rel_tol, options.ring_radius_by_cost);
+  }
   const SlotSpace space(topology, delay_class,
                         CalcGraphAutomorphisms(topology, options.max_group_order));
   const int k = space.size();
@@ -675,12 +754,23 @@ DelayMarginResult CalcConstantDelayMargin(const Topology& topology, const Gains&
         worst_slots = a;
       }
     };
-    // 1. Structured families, exact eigenvalues.
-    for (const std::vector<int>& a : StructuredFamilies(topology, space, delay_class, tau)) {
-      const double rho = eval.Rho(space.ToDelays(a));
-      ++v.evaluated;
-      v.worst_structured_rho = std::max(v.worst_structured_rho, rho);
-      consider(a, rho);
+    // 1. Structured families, exact eigenvalues. On the ring path only their largest rho is
+    // computed: the per-mode ones first, then each other family only if a winding count puts
+    // eigenvalues outside the largest so far (the same maximum, a Radius per improvement).
+    const std::vector<std::vector<int>> families =
+        StructuredFamilies(topology, space, delay_class, tau);
+    for (const bool per_mode_pass : {true, false}) {
+      for (const std::vector<int>& a : families) {
+        const ConstantDelays d = space.ToDelays(a);
+        if (eval.ring() && eval.PerMode(d) != per_mode_pass) continue;
+        if (!eval.ring() && !per_mode_pass) continue;
+        const double rho = eval.ring() && !per_mode_pass && v.worst_rho >= 0.0
+                               ? eval.RhoIfAtLeast(d, v.worst_rho)
+                               : eval.Rho(d);
+        ++v.evaluated;
+        v.worst_structured_rho = std::max(v.worst_structured_rho, rho);
+        consider(a, rho);
+      }
     }
     if (k == 0 && tau == 0) {  // the delay-free system, no slots to vary
       const std::vector<int> none;
@@ -704,6 +794,7 @@ DelayMarginResult CalcConstantDelayMargin(const Topology& topology, const Gains&
         consider(a, rho);
       }
     };
+    Evaluator::RingStats ring_stats = eval.TakeRingStats();
     const bool affordable = k > 0 && v.canonical_assignments <= options.exhaustive_budget &&
                             v.raw_assignments <= options.raw_factor * options.exhaustive_budget;
     if (k > 0 && affordable) {
@@ -719,7 +810,14 @@ DelayMarginResult CalcConstantDelayMargin(const Topology& topology, const Gains&
         ++a[pos];
       }
       if (v.method.empty()) v.method = "exhaustive";
-      v.worst_is_global = unstable;
+      // Assignments ruled out by a winding count alone: checked, but not proven.
+      const Evaluator::RingStats enumerated = eval.TakeRingStats();
+      ring_stats.winding += enumerated.winding;
+      ring_stats.fallbacks += enumerated.fallbacks;
+      ring_stats.radii += enumerated.radii;
+      if (enumerated.winding > 0 && v.method == "exhaustive") v.method = "winding";
+      if (enumerated.winding > 0 && !unstable) result.proven = false;
+      v.worst_is_global = unstable && enumerated.winding == 0;
     } else if (k > 0) {
       // 3. Over budget: seeded random assignments, then coordinate ascent from the worst known.
       const bool found_by_structure = unstable;
@@ -748,7 +846,9 @@ DelayMarginResult CalcConstantDelayMargin(const Topology& topology, const Gains&
       // Coordinate ascent on the exact rho from the worst assignment found so far: each pass tries
       // every value of every slot and keeps improvements, while the work (structured families,
       // samples and ascent) stays within twice the sampling budget.
-      const double eig_cost = 25.0 * Power(n * (tau + 2), 3);
+      // A candidate counts only if it beats the current worst: RhoIfAtLeast (exact, or a
+      // winding count on the ring path, then Radius).
+      const double eig_cost = eval.ring() ? cost : 25.0 * Power(n * (tau + 2), 3);
       double work = samples * cost + static_cast<double>(v.evaluated - samples) * eig_cost;
       std::vector<int> cur = worst_slots;
       double cur_rho = v.worst_rho;
@@ -762,7 +862,7 @@ DelayMarginResult CalcConstantDelayMargin(const Topology& topology, const Gains&
             std::vector<int> cand = cur;
             cand[q] = val;
             if (*std::max_element(cand.begin(), cand.end()) != tau) continue;
-            const double rho = eval.Rho(space.ToDelays(cand));
+            const double rho = eval.RhoIfAtLeast(space.ToDelays(cand), cur_rho);
             work += eig_cost;
             ++v.evaluated;
             if (rho > cur_rho) cur = cand, cur_rho = rho, improved = true;
@@ -775,6 +875,10 @@ DelayMarginResult CalcConstantDelayMargin(const Topology& topology, const Gains&
       result.proven = result.proven && unstable;  // a sampled stable verdict is not a proof
     }
     if (v.method.empty()) v.method = "exhaustive";
+    const Evaluator::RingStats rest = eval.TakeRingStats();
+    v.winding_verdicts = ring_stats.winding + rest.winding;
+    v.ring_fallbacks = ring_stats.fallbacks + rest.fallbacks;
+    v.ring_radii = ring_stats.radii + rest.radii;
     v.stable = !unstable;
     if (!worst_slots.empty() || k == 0) v.worst = space.ToDelays(worst_slots);
     if (options.progress) {

@@ -88,6 +88,12 @@ struct DelayMarginOptions {
   /// Laplacian mode for equal delays on a regular graph, else the companion of the lags read.
   /// Off: the full reduced companion of dimension N (L + 2) (the general path, a benchmark peer).
   bool use_structure = true;
+  /// Rings (one cycle, N >= 3) with at least this many agents use RingDelayRadiusSolver (with
+  /// use_structure): a winding count where a stable / unstable verdict suffices, Radius where a
+  /// rho is needed, the dense path where the count is unreliable or Radius does not converge.
+  int ring_solver_min_agents = 64;
+  double ring_rel_tol = 1e-10;      ///< Radius tolerance on the ring path
+  bool ring_radius_by_cost = true;  ///< false: Radius even where dense eigenvalues are cheaper
   std::function<void(const std::string&)> progress;  ///< optional progress lines
 };
 
@@ -98,7 +104,8 @@ struct TauVerdict {
   bool stable = true;
   /// How the verdict was reached: "exhaustive" (every canonical assignment checked: a proof),
   /// "structured" (an unstable structured assignment: a counterexample), "sampled" (structured +
-  /// random + local search; a stable verdict is then not a proof).
+  /// random + local search; a stable verdict is then not a proof), "winding" (every canonical
+  /// assignment checked, some only by RingDelayRadiusSolver's sampled winding count: not a proof).
   std::string method;
   double raw_assignments = 0.0;        ///< (tau+1)^k - tau^k
   double canonical_assignments = 0.0;  ///< orbits under the automorphism group (Burnside)
@@ -110,6 +117,11 @@ struct TauVerdict {
   double worst_rho = 0.0;
   ConstantDelays worst;
   bool worst_is_global = false;
+  /// Ring path: assignments whose "rho below the threshold" rests on a winding count alone, and
+  /// counts or radii that fell back to dense eigenvalues, and Radius calls.
+  std::int64_t winding_verdicts = 0;
+  std::int64_t ring_fallbacks = 0;
+  std::int64_t ring_radii = 0;
 };
 
 struct DelayMarginResult {
@@ -134,6 +146,9 @@ struct DelayMarginResult {
 /// least in its automorphism orbit) with max delay tau by a Schur–Cohn certificate at radius
 /// 1 - 1e-4 on the characteristic polynomial (exact eigenvalues when it cannot certify), or, over
 /// budget, a seeded random search with a coordinate-ascent refinement of the worst assignment.
+/// On rings of at least options.ring_solver_min_agents agents, RingDelayRadiusSolver's winding
+/// count replaces eigenvalues where only "rho below a threshold" matters, and its Radius where a
+/// rho is needed (the dense path where either is unreliable); see TauVerdict::method "winding".
 DelayMarginResult CalcConstantDelayMargin(const Topology& topology, const Gains& gains,
                                           double sigma_s, DelayClass delay_class,
                                           const DelayMarginOptions& options = {});
