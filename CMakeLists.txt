@@ -192,16 +192,19 @@ function(skein_gtest name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main skein_warnings)
   target_compile_definitions(${name} PRIVATE SKEIN_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config"
     SKEIN_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
-  # Parsed once per binary instead of once per file: about 2.6 s less for each of the 80 test files.
-  target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Dense>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 skein_gtest(skein_tests LIBS skein_core skein_config SOURCES ${SKEIN_TEST_SOURCES})
 if(SKEIN_SANITIZE)
   # The asan preset compiles at -O0, which halves its build time against -O1; the numeric core and
-  # its tests stay at -O1, because at -O0 Eigen makes skein_tests about 100 times slower.
+  # the tests that compute dense references stay at -O1, because at -O0 Eigen makes skein_tests
+  # about 100 times slower.
   target_compile_options(skein_core PRIVATE -O1)
-  target_compile_options(skein_tests PRIVATE -O1)
+  set_source_files_properties(tests/core/delay_margin_test.cc tests/core/delay_margin_ring_test.cc
+    tests/core/ring_delay_radius_test.cc tests/core/mean_square_test.cc
+    tests/core/mean_square_ring_test.cc tests/core/spectral_bound_test.cc
+    tests/core/topology_generator_test.cc tests/core/simulator_test.cc
+    PROPERTIES COMPILE_OPTIONS -O1)
 endif()
 skein_gtest(skein_cli_tests LIBS skein_cli SOURCES tests/cli/app_test.cc
   tests/cli/log_throttle_test.cc tests/cli/latency_histogram_test.cc)
