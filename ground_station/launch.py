@@ -38,6 +38,10 @@ def parse_args(argv=None):
     ap.add_argument("--steps", type=int, help="override the scenario's number of steps (skein-ground --steps)")
     ap.add_argument("--plots", action="store_true", help="export CSVs and draw the figures")
     ap.add_argument("--timeout", type=float, default=600.0, help="seconds before giving up (0: never)")
+    ap.add_argument("--startup-timeout", type=float,
+                    help="seconds every process waits for the others at start-up (the ground for the swarm's "
+                         "readers, agents and netem for the mission; default 60 each). Raise it for "
+                         "100 or more agents on one host")
     ap.add_argument("--kill-agent", type=int, help="test hook: kill -9 this agent id after --kill-after s")
     ap.add_argument("--kill-after", type=float, default=2.0)
     ap.add_argument("--kill-at-step", type=int,
@@ -62,7 +66,9 @@ def options_from(args):
         config=args.config, build=os.path.abspath(args.build), qos=args.qos, mode=args.mode, no_netem=args.no_netem,
         domain=args.domain, out=args.out, steps=args.steps, timeout_s=args.timeout, spread_ticks=args.spread_ticks,
         rt_priority=args.rt_priority, extra_agent_args=shlex.split(args.extra_agent_args),
-        crazyflies=args.crazyflies, uplink=args.uplink, cfsim=args.cfsim)
+        crazyflies=args.crazyflies, uplink=args.uplink, cfsim=args.cfsim,
+        **({} if args.startup_timeout is None else
+           {"match_timeout_s": args.startup_timeout, "startup_timeout_s": args.startup_timeout}))
 
 
 def kill_hooks(args):

@@ -33,16 +33,20 @@ def shared_options(config, qos, domain=None):
     return argv + (["--domain", str(domain)] if domain is not None else [])
 
 
-def netem_argv(build, shared, mode, stats_json, rt_priority=0, relay="samples"):
+def netem_argv(build, shared, mode, stats_json, rt_priority=0, relay="samples", startup_timeout_s=None):
     argv = [binary(build, "netem"), *shared, "--mode", mode, "--stats-json", stats_json]
     if relay != "samples":
         argv += ["--relay", relay]
+    if startup_timeout_s is not None:
+        argv += ["--startup-timeout", f"{startup_timeout_s:g}"]
     return argv + (["--rt-priority", str(rt_priority)] if rt_priority else [])
 
 
 def agent_argv(build, shared, agent_id, mode, stats_json, no_netem=False, spread_ticks=False, rt_priority=0,
-               extra=(), relay="samples"):
+               extra=(), relay="samples", mission_timeout_s=None):
     argv = [binary(build, "agent"), *shared, "--id", str(agent_id), "--mode", mode, "--stats-json", stats_json]
+    if mission_timeout_s is not None:
+        argv += ["--mission-timeout", f"{mission_timeout_s:g}"]
     if no_netem:
         argv.append("--no-netem")
     if relay != "samples":

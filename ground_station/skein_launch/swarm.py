@@ -59,6 +59,9 @@ class SwarmOptions:
     linger_s: float = LINGER_S
     grace_s: float = DEFAULT_GRACE_S
     match_timeout_s: float = commands.MATCH_TIMEOUT_S
+    # The agents' --mission-timeout and netem's --startup-timeout (None: theirs, 60 s); a large
+    # swarm on one host needs more than 60 s to discover itself.
+    startup_timeout_s: Optional[float] = None
     clean_shm: bool = True
     crazyflies: Optional[str] = None    # fleet file: skein-ground flies these Crazyflies (realtime)
     uplink: str = "stream"              # stream | upload
@@ -67,6 +70,8 @@ class SwarmOptions:
     def check(self):
         if self.mode not in MODES:
             raise commands.LaunchError(f"mode must be one of {', '.join(MODES)}, not {self.mode!r}")
+        if self.startup_timeout_s is not None and not self.startup_timeout_s > 0:
+            raise commands.LaunchError(f"startup timeout must be > 0 s, not {self.startup_timeout_s}")
         if self.steps is not None and self.steps < 1:
             raise commands.LaunchError(f"steps must be >= 1, not {self.steps}")
         if self.crazyflies is not None and self.mode != "realtime":
@@ -205,12 +210,14 @@ def swarm_commands(options, scenario, layout):
     out = {}
     if not options.no_netem:
         out[NETEM] = (commands.netem_argv(options.build, shared, options.mode, layout.netem_stats, rt,
-                                          relay=options.relay if realtime else "samples"), None)
+                                          relay=options.relay if realtime else "samples",
+                                          startup_timeout_s=options.startup_timeout_s), None)
     for i in range(1, n + 1):
         out[agent_name(i)] = (commands.agent_argv(
             options.build, shared, i, options.mode, layout.agent_stats(i), no_netem=options.no_netem,
             spread_ticks=options.spread_ticks and realtime, rt_priority=rt, extra=options.extra_agent_args,
-            relay=options.relay if realtime and not options.no_netem else "samples"), None)
+            relay=options.relay if realtime and not options.no_netem else "samples",
+            mission_timeout_s=options.startup_timeout_s), None)
     crazyflies = os.path.abspath(options.crazyflies) if options.crazyflies else None
     if options.cfsim:
         out[CFSIM] = (commands.cfsim_argv(options.build, fleet.load_simulated_fleet(crazyflies),

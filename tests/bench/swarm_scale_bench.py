@@ -291,7 +291,9 @@ def fly(args, result, n, rate_hz, index, out, scenario, steps, sigma, qos):
     budget_s = args.startup_s + steps * sigma + TAIL_S
     options = SwarmOptions(config=scenario, build=args.build, qos=qos, mode="realtime",
                            domain=args.domain + index, out=out, timeout_s=budget_s, spread_ticks=args.spread_ticks,
-                           rt_priority=args.rt_priority, grace_s=STOP_GRACE_S, relay=args.relay)
+                           rt_priority=args.rt_priority, grace_s=STOP_GRACE_S, relay=args.relay,
+                           # The whole start-up budget for discovery, for every process.
+                           match_timeout_s=args.startup_s, startup_timeout_s=args.startup_s)
     sampler = Sampler()
     next_sample = [time.monotonic()]
 
@@ -526,7 +528,8 @@ def main():
     ap.add_argument("--configs", default=DEFAULT_CONFIGS, help="comma-separated NxRATE_HZ (default %(default)s)")
     ap.add_argument("--flight-s", type=float, default=20.0, help="seconds of flight per configuration")
     ap.add_argument("--startup-s", type=float, default=25.0,
-                    help="seconds allowed from the first process to the mission start")
+                    help="seconds allowed from the first process to the mission start (each process's "
+                         "start-up timeout: --mission-timeout, --startup-timeout, --match-timeout)")
     ap.add_argument("--domain", type=int, default=90, help="DDS domain of the first configuration (+1 each)")
     ap.add_argument("--k1", type=float, default=1.0, help="gain on the position error [1/s^2]")
     ap.add_argument("--k2", type=float, default=1.5, help="gain on the velocity error [1/s]")

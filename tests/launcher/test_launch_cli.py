@@ -1,5 +1,5 @@
 """ground_station/launch.py over the fake binaries: prints the summary JSON, keeps the kill test
-hook, exits 2 on a bad scenario, and SIGTERM stops the whole swarm (exit 143)."""
+hook, passes a start-up timeout on, exits 2 on a bad scenario, and SIGTERM stops the whole swarm (exit 143)."""
 import json
 import os
 import signal
@@ -29,6 +29,18 @@ def test_prints_the_summary_and_kills_an_agent_on_purpose(fake_build, scenario, 
     assert p.returncode == 0, err
     assert json.loads(out) == {"steps": 100, "num_agents": 3, "diverged": False}
     assert "killed by SIGKILL (killed on purpose): agent_2" in err
+
+
+def test_a_startup_timeout_reaches_the_agents_and_zero_is_refused(fake_build, scenario, tmp_path):
+    p = launch(fake_build, scenario, tmp_path / "out", "--startup-timeout", "90")
+    _, err = p.communicate(timeout=EXIT_TIMEOUT_S)
+    assert p.returncode == 0, err
+    with open(tmp_path / "out" / "agent_1_stats.json", encoding="utf-8") as f:
+        argv = json.load(f)["argv"]
+    assert argv[argv.index("--mission-timeout") + 1] == "90"
+    p = launch(fake_build, scenario, tmp_path / "out0", "--startup-timeout", "0")
+    _, err = p.communicate(timeout=EXIT_TIMEOUT_S)
+    assert p.returncode == 2 and "startup timeout must be > 0 s" in err
 
 
 def test_a_bad_scenario_exits_2_naming_the_file(fake_build, tmp_path):

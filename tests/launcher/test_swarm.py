@@ -39,6 +39,19 @@ def test_commands_follow_the_contract(options):
     assert opt_value(argvs["netem"][0], "--domain") == "42"
 
 
+def test_a_startup_timeout_reaches_every_process_and_none_is_theirs(options):
+    argvs = swarm_commands(options, load_scenario(options.config), RunLayout(options.out))
+    assert "--startup-timeout" not in argvs["netem"][0] and "--mission-timeout" not in argvs["agent_1"][0]
+    options.startup_timeout_s, options.match_timeout_s = 180.0, 180.0
+    argvs = swarm_commands(options, load_scenario(options.config), RunLayout(options.out))
+    assert opt_value(argvs["netem"][0], "--startup-timeout") == "180"
+    assert all(opt_value(argvs[f"agent_{i}"][0], "--mission-timeout") == "180" for i in (1, 2, 3))
+    assert opt_value(argvs["ground"][0], "--match-timeout") == "180"
+    options.startup_timeout_s = 0
+    with pytest.raises(commands.LaunchError, match="startup timeout must be > 0 s"):
+        options.check()
+
+
 def test_realtime_without_netem(options):
     options.mode, options.no_netem, options.rt_priority, options.spread_ticks = "realtime", True, 40, True
     argvs = swarm_commands(options, load_scenario(options.config), RunLayout(options.out))

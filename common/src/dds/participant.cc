@@ -82,8 +82,8 @@ std::optional<int> ParseAgentParticipantName(std::string_view name) {
 // unknown for good: Access-Permissions checks a changed partition but does not unmatch a writer it
 // already accepted, so the first, checked partition is the only one trusted. Identities are
 // interned in a deque that never shrinks, so a reader can hand out views without copying.
-// It also notes when each remote participant was discovered and whether any of its endpoints
-// followed, for StalledPeers.
+// It also notes when each remote participant was discovered, whether any of its endpoints
+// followed, and when discovery last found anything new, for StalledPeers.
 class Participant::Listener : public fdds::DomainParticipantListener {
  public:
   explicit Listener(CallbackError* error) : error_(error) {}
@@ -97,8 +97,11 @@ class Participant::Listener : public fdds::DomainParticipantListener {
       if (info.status == S::DISCOVERED_PARTICIPANT) {
         // A discovery server has no endpoints of its own: never a stalled peer.
         if (servers_.count(prefix) != 0) return;
-        peers_.try_emplace(prefix, Peer{info.info.m_participantName.to_string(),
-                                        std::chrono::steady_clock::now(), false});
+        const auto now = std::chrono::steady_clock::now();
+        if (peers_.try_emplace(prefix, Peer{info.info.m_participantName.to_string(), now, false})
+                .second) {
+          last_progress_ = now;
+        }
       } else if (info.status != S::CHANGED_QOS_PARTICIPANT) {
         peers_.erase(prefix);  // removed, dropped or ignored
       }
@@ -111,7 +114,8 @@ class Participant::Listener : public fdds::DomainParticipantListener {
                                rtps::ReaderDiscoveryInfo&& info) override {
     try {
       std::lock_guard<std::mutex> lock(mutex_);
-      SawEndpointOf(info.info.guid().guidPrefix);
+      SawEndpointOf(info.info.guid().guidPrefix,
+                    info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER);
     } catch (...) {
       error_->Capture();
     }
@@ -122,7 +126,7 @@ class Participant::Listener : public fdds::DomainParticipantListener {
       using S = rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
       const rtps::GUID_t guid = info.info.guid();
       std::lock_guard<std::mutex> lock(mutex_);
-      SawEndpointOf(guid.guidPrefix);
+      SawEndpointOf(guid.guidPrefix, info.status == S::DISCOVERED_WRITER);
       switch (info.status) {
         case S::DISCOVERED_WRITER:
           identities_[guid] = Intern(IdentityOf(info.info.m_qos.m_partition.getNames()));
@@ -174,9 +178,20 @@ class Participant::Listener : public fdds::DomainParticipantListener {
     const auto now = std::chrono::steady_clock::now();
     std::vector<std::string> names;
     std::lock_guard<std::mutex> lock(mutex_);
+    // While discovery still finds new peers or endpoints it is slow, not stalled: a large swarm
+    // on one host takes longer than min_age to discover everyone, and a new participant would
+    // only start again from nothing.
+    if (now - last_progress_ < min_age) return names;
     for (const auto& [prefix, peer] : peers_) {
       if (!peer.endpoint_seen && now - peer.discovered >= min_age) names.push_back(peer.name);
     }
+    return names;
+  }
+
+  std::vector<std::string> PeerNames() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<std::string> names;
+    for (const auto& [prefix, peer] : peers_) names.push_back(peer.name);
     return names;
   }
 
@@ -201,7 +216,9 @@ class Participant::Listener : public fdds::DomainParticipantListener {
     std::chrono::steady_clock::time_point discovered;
     bool endpoint_seen;
   };
-  void SawEndpointOf(const rtps::GuidPrefix_t& prefix) {
+  // `discovered`: a new endpoint, not a change or removal of a known one.
+  void SawEndpointOf(const rtps::GuidPrefix_t& prefix, bool discovered) {
+    if (discovered) last_progress_ = std::chrono::steady_clock::now();
     if (const auto it = peers_.find(prefix); it != peers_.end()) it->second.endpoint_seen = true;
   }
 
@@ -221,6 +238,7 @@ class Participant::Listener : public fdds::DomainParticipantListener {
   std::map<rtps::GUID_t, const std::string*> identities_;
   std::map<rtps::GuidPrefix_t, Peer> peers_;
   std::set<rtps::GuidPrefix_t> servers_;
+  std::chrono::steady_clock::time_point last_progress_{};  // newest peer or endpoint discovered
 };
 
 namespace {
@@ -317,8 +335,10 @@ void WarnIfUnsecured(const config::DdsSettings& s) {
   });
 }
 
+// `*id_reservation` receives the participant id held for it (ReserveShmParticipantId).
 fdds::DomainParticipantQos MakeQos(const config::DdsSettings& s, const std::string& name,
-                                   const std::string& identity) {
+                                   const std::string& identity,
+                                   ShmParticipantIdReservation* id_reservation) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (!s.profiles_file.empty() && factory->load_XML_profiles_file(s.profiles_file) !=
                                       eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
@@ -355,12 +375,13 @@ fdds::DomainParticipantQos MakeQos(const config::DdsSettings& s, const std::stri
   if ((s.transport == config::DdsSettings::Transport::kShm ||
        s.transport == config::DdsSettings::Transport::kBoth) &&
       qos.wire_protocol().participant_id < 0) {
-    // Not a dead listener's port id, which Fast DDS would pick (shm_cleanup.h).
+    // Not a dead listener's port id, which Fast DDS would pick, nor one that a process starting
+    // at the same moment takes (shm_cleanup.h).
     const auto& port = qos.wire_protocol().port;
-    const int id = FirstShmParticipantIdFree(
+    *id_reservation = ReserveShmParticipantId(
         kDefaultShmDir, s.domain_id,
         {port.portBase, port.domainIDGain, port.participantIDGain, port.offsetd1, port.offsetd3});
-    if (id >= 0) qos.wire_protocol().participant_id = id;
+    if (id_reservation->id() >= 0) qos.wire_protocol().participant_id = id_reservation->id();
   }
   if (s.discovery == config::DdsSettings::Discovery::kServer) {
     builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
@@ -392,7 +413,7 @@ Participant::Participant(const config::DdsSettings& settings, const std::string&
   ConfigureFastDdsLogOnce();
   RemoveStaleShmOnce(settings);
   WarnIfUnsecured(settings);
-  const fdds::DomainParticipantQos qos = MakeQos(settings, name, identity_);
+  const fdds::DomainParticipantQos qos = MakeQos(settings, name, identity_, &participant_id_);
   std::vector<rtps::GuidPrefix_t> servers;
   for (const auto& server : qos.wire_protocol().builtin.discovery_config.m_DiscoveryServers) {
     servers.push_back(server.guidPrefix);
@@ -461,6 +482,8 @@ std::vector<std::string> Participant::StalledPeers(
     std::chrono::steady_clock::duration min_age) const {
   return listener_->StalledPeers(min_age);
 }
+
+std::vector<std::string> Participant::PeerNames() const { return listener_->PeerNames(); }
 
 std::string_view Participant::WriterName(const fdds::SampleInfo& info) const {
   const rtps::GUID_t guid = rtps::iHandle2GUID(info.publication_handle);

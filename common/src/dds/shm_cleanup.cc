@@ -11,6 +11,7 @@
 #include <set>
 #include <string_view>
 #include <system_error>
+#include <utility>
 
 namespace skein::dds {
 namespace {
@@ -157,8 +158,11 @@ ShmCleanupReport RemoveStaleShmFiles(const std::filesystem::path& dir,
   return report;
 }
 
-int FirstShmParticipantIdFree(const std::filesystem::path& dir, int domain_id,
-                              const ShmPortNumbers& ports, int max_id) {
+namespace {
+
+// Neither of participant `id`'s unicast ports in `dir` has a lock file.
+bool UnicastPortsFree(const std::filesystem::path& dir, int domain_id, const ShmPortNumbers& ports,
+                      int id) {
   std::error_code ec;
   const auto has_lock = [&](long port) {
     const std::string base = std::string(kPrefix) + "port" + std::to_string(port);
@@ -167,16 +171,52 @@ int FirstShmParticipantIdFree(const std::filesystem::path& dir, int domain_id,
     }
     return false;
   };
+  const long first = static_cast<long>(ports.base) +
+                     static_cast<long>(ports.domain_gain) * domain_id +
+                     static_cast<long>(ports.participant_gain) * id;
+  return !has_lock(first + ports.offset_metatraffic_unicast) &&
+         !has_lock(first + ports.offset_user_unicast);
+}
+
+}  // namespace
+
+int FirstShmParticipantIdFree(const std::filesystem::path& dir, int domain_id,
+                              const ShmPortNumbers& ports, int max_id) {
   for (int id = 0; id <= max_id; ++id) {
-    const long first = static_cast<long>(ports.base) +
-                       static_cast<long>(ports.domain_gain) * domain_id +
-                       static_cast<long>(ports.participant_gain) * id;
-    if (!has_lock(first + ports.offset_metatraffic_unicast) &&
-        !has_lock(first + ports.offset_user_unicast)) {
-      return id;
-    }
+    if (UnicastPortsFree(dir, domain_id, ports, id)) return id;
   }
   return -1;
+}
+
+ShmParticipantIdReservation::ShmParticipantIdReservation(ShmParticipantIdReservation&& o) noexcept
+    : id_(std::exchange(o.id_, -1)), lock_fd_(std::exchange(o.lock_fd_, -1)) {}
+
+ShmParticipantIdReservation& ShmParticipantIdReservation::operator=(
+    ShmParticipantIdReservation&& o) noexcept {
+  if (this != &o) {
+    if (lock_fd_ >= 0) close(lock_fd_);
+    id_ = std::exchange(o.id_, -1);
+    lock_fd_ = std::exchange(o.lock_fd_, -1);
+  }
+  return *this;
+}
+
+ShmParticipantIdReservation::~ShmParticipantIdReservation() {
+  if (lock_fd_ >= 0) close(lock_fd_);  // releases the flock
+}
+
+ShmParticipantIdReservation ReserveShmParticipantId(const std::filesystem::path& dir, int domain_id,
+                                                    const ShmPortNumbers& ports, int max_id) {
+  for (int id = 0; id <= max_id; ++id) {
+    if (!UnicastPortsFree(dir, domain_id, ports, id)) continue;
+    const std::filesystem::path lock = dir / ("skein_participant_d" + std::to_string(domain_id) +
+                                              "_" + std::to_string(id) + ".lock");
+    const int fd = open(lock.c_str(), O_RDONLY | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) return {};
+    if (flock(fd, LOCK_EX | LOCK_NB) == 0) return {id, fd};
+    close(fd);  // another live process holds this id
+  }
+  return {};
 }
 
 }  // namespace skein::dds

@@ -10,8 +10,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "dds_test_support.h"
@@ -45,6 +47,28 @@ TEST(DiscoveryStallTest, APeerIsStalledUntilOneOfItsEndpointsIsDiscovered) {
   MissionReader reader(quiet, kMissionTopic, MakeReaderQos(s, TopicKind::kMission, {}));
   EXPECT_TRUE(WaitUntil([&] { return watcher.StalledPeers(0s).empty(); }))
       << "its reader was discovered";
+}
+
+TEST(DiscoveryStallTest, NoPeerIsStalledWhileDiscoveryStillFindsNewEndpoints) {
+  const config::DdsSettings s = TestSettings(133);
+  Participant watcher(s, kGroundParticipantName);
+  Participant quiet(s, AgentParticipantName(3));
+  Participant busy(s, AgentParticipantName(5));
+  ASSERT_TRUE(WaitUntil([&] { return Has(watcher.StalledPeers(0s), "skein_agent_3"); }));
+  // A new reader every 200 ms, as endpoints trickle in from a large swarm: each is news, so the
+  // quiet peer, older than the 2 s window after the first 2 s, is never called stalled.
+  const auto qos = MakeReaderQos(s, TopicKind::kMission, {});
+  std::vector<std::unique_ptr<MissionReader>> readers;
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (std::chrono::steady_clock::now() < until) {
+    readers.push_back(std::make_unique<MissionReader>(busy, kMissionTopic, qos));
+    std::this_thread::sleep_for(200ms);
+    ASSERT_FALSE(Has(watcher.StalledPeers(2s), "skein_agent_3"))
+        << "stalled after " << readers.size() << " new readers";
+  }
+  // Once discovery has been quiet for the window, the peer without endpoints is stalled.
+  EXPECT_TRUE(WaitUntil([&] { return Has(watcher.StalledPeers(2s), "skein_agent_3"); }));
+  EXPECT_FALSE(Has(watcher.StalledPeers(2s), "skein_agent_5")) << "it has endpoints";
 }
 
 TEST(DiscoveryStallTest, APeerThatLeavesIsNoLongerStalled) {

@@ -22,6 +22,7 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -212,6 +213,32 @@ TEST_F(ShmCleanupTest, AHostCanHoldMoreThan120Participants) {
     Touch(dir_ / ("fastrtps_port" + std::to_string(8660 + 2 * k) + "_el"));
   }
   EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), -1);
+}
+
+TEST_F(ShmCleanupTest, AReservedParticipantIdIsNotGivenTwiceUntilReleased) {
+  ShmParticipantIdReservation first = ReserveShmParticipantId(dir_, 5);
+  EXPECT_EQ(first.id(), 0);
+  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), 0) << "Fast DDS has made no port files yet";
+  Touch(dir_ / "fastrtps_port8662_el");  // k = 1 taken by a Fast DDS listener
+  {
+    const ShmParticipantIdReservation second = ReserveShmParticipantId(dir_, 5);
+    EXPECT_EQ(second.id(), 2) << "0 is reserved, 1 has a listener";
+    // Another process starting now sees 0 and 2 reserved too (flock is between processes).
+    const pid_t child = fork();
+    if (child == 0) _exit(ReserveShmParticipantId(dir_, 5).id());
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 3);
+  }
+  EXPECT_EQ(ReserveShmParticipantId(dir_, 5).id(), 2) << "released with its reservation";
+  EXPECT_EQ(ReserveShmParticipantId(dir_, 6).id(), 0) << "another domain's ids";
+  ShmParticipantIdReservation moved = std::move(first);
+  EXPECT_EQ(moved.id(), 0);
+  EXPECT_EQ(ReserveShmParticipantId(dir_, 5, {}, 1).id(), -1) << "none free up to max_id";
+  moved = ShmParticipantIdReservation();
+  EXPECT_EQ(ReserveShmParticipantId(dir_, 5).id(), 0) << "released by assignment";
+  EXPECT_EQ(ReserveShmParticipantId(dir_ / "nope", 5).id(), -1) << "no directory for the locks";
 }
 
 TEST_F(ShmCleanupTest, AMissingDirectoryGivesAnEmptyReport) {

@@ -201,6 +201,7 @@ class Reader {
   }
   std::uint64_t deadline_misses() const { return listener_.deadline_misses.load(); }
   int matched() const { return listener_.matched.load(); }
+  const Participant& participant() const { return participant_; }
 
  private:
   struct Listener : eprosima::fastdds::dds::DataReaderListener {

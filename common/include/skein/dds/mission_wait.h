@@ -28,8 +28,12 @@ struct MissionVerdict {
 MissionVerdict AcceptMission(std::string_view writer, const msg::Mission& mission,
                              core::SwarmSpec* spec);
 
+/// How often WaitForMission says what it has discovered while it waits.
+inline constexpr double kMissionWaitStatusPeriodS = 10.0;
+
 /// Takes missions from `reader` until one is accepted (returned, `*spec` updated), `timeout_s`
-/// passes or a stop is requested (nullopt). Every refusal is logged (throttled). With
+/// passes or a stop is requested (nullopt). Every refusal is logged (throttled), and what has
+/// been discovered every kMissionWaitStatusPeriodS. With
 /// `stall_check`, throws DiscoveryStalled if that participant's discovery stalls meanwhile
 /// (discovery_stall.h).
 std::optional<MissionInfo> WaitForMission(MissionReader& reader, core::SwarmSpec* spec,

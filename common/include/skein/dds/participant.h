@@ -21,6 +21,7 @@
 
 #include "skein/config/qos.h"
 #include "skein/dds/callback_error.h"
+#include "skein/dds/shm_cleanup.h"
 
 namespace skein::dds {
 
@@ -74,11 +75,17 @@ class Participant {
   std::string_view WriterName(const eprosima::fastdds::dds::SampleInfo& info) const;
 
   /// Names of the remote participants that discovery and authentication have reported for at
-  /// least `min_age` but none of whose readers or writers has been discovered. Fast DDS 2.9 with
+  /// least `min_age` but none of whose readers or writers has been discovered; none while any
+  /// peer or endpoint was newly discovered within `min_age` (discovery still progressing, as in a
+  /// large swarm starting on one host). Fast DDS 2.9 with
   /// DDS Security sometimes never completes endpoint discovery with one peer after the handshake
   /// (about 1 start-up in 15 on a loaded 2-core host); a healthy peer's endpoints follow within
   /// a second or two. See discovery_stall.h.
   std::vector<std::string> StalledPeers(std::chrono::steady_clock::duration min_age) const;
+
+  /// Names of the remote participants discovered so far (discovery servers excepted), for
+  /// start-up progress messages.
+  std::vector<std::string> PeerNames() const;
 
   /// Rethrows, on the calling thread, an exception that a middleware callback of this participant
   /// or of one of its endpoints captured.
@@ -93,6 +100,7 @@ class Participant {
   std::string identity_;
   CallbackError callback_error_;
   std::unique_ptr<Listener> listener_;
+  ShmParticipantIdReservation participant_id_;  // held until after participant_ is deleted
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// Removal of the Fast DDS shared-memory files that a killed process (kill -9) left in /dev/shm,
-/// keeping every file whose owner is still alive, and the choice of a participant id whose ports
-/// no dead listener left behind. No Fast DDS includes: it works on the names.
+/// keeping every file whose owner is still alive, and the choice (and reservation among processes
+/// starting together) of a participant id whose ports no dead listener left behind. No Fast DDS
+/// includes: it works on the names.
 ///
 /// What Fast DDS 2.9 leaves there (domain name "fastrtps", the default of the SHM transport;
 /// src/cpp/rtps/transport/shared_mem/SharedMemManager.hpp and SharedMemGlobal.hpp):
@@ -75,5 +76,34 @@ inline constexpr int kMaxShmParticipantId = 239;
 /// fine to reuse. Never throws.
 int FirstShmParticipantIdFree(const std::filesystem::path& dir, int domain_id,
                               const ShmPortNumbers& ports = {}, int max_id = kMaxShmParticipantId);
+
+/// A participant id this process holds: a flock(LOCK_EX) on
+/// `<dir>/skein_participant_d<domain>_<id>.lock` for the reservation's lifetime, released by the
+/// kernel if the process dies. Processes that start together all see the same ports free (Fast
+/// DDS makes its lock files only later, inside create_participant), and 130 of them picking by
+/// FirstShmParticipantIdFree alone took duplicate ids: the later owner listened on no unicast
+/// port and never received a sample. The lock files are never deleted (unlinking a locked file
+/// lets two processes hold "the same" lock); they are empty. Move-only.
+class ShmParticipantIdReservation {
+ public:
+  ShmParticipantIdReservation() = default;
+  ShmParticipantIdReservation(int id, int lock_fd) : id_(id), lock_fd_(lock_fd) {}
+  ShmParticipantIdReservation(ShmParticipantIdReservation&& o) noexcept;
+  ShmParticipantIdReservation& operator=(ShmParticipantIdReservation&& o) noexcept;
+  ~ShmParticipantIdReservation();
+  /// The id, or -1 if none was free.
+  int id() const { return id_; }
+
+ private:
+  int id_ = -1;
+  int lock_fd_ = -1;
+};
+
+/// The lowest id that FirstShmParticipantIdFree would accept and no other live process has
+/// reserved here, reserved; id -1 if there is none (or `dir` cannot hold lock files). Never
+/// throws.
+ShmParticipantIdReservation ReserveShmParticipantId(const std::filesystem::path& dir, int domain_id,
+                                                    const ShmPortNumbers& ports = {},
+                                                    int max_id = kMaxShmParticipantId);
 
 }  // namespace skein::dds
