@@ -12,8 +12,9 @@
 #            skein-agent --check-only CPU;
 #   analyze  bench/analyze_bench.sh: skein-analyze on the paper's config and 64/256-agent rings,
 #            with --general-path as the peer;
-#   scale    tests/bench/swarm_scale_bench.py (about 8 min, starts up to 130 processes): the realtime
-#            swarm with --relay realization, then 64 x 50 Hz with the relay of samples as its peer.
+#   scale    tests/bench/swarm_scale_bench.py (about 11 min, starts up to 130 processes): the realtime
+#            swarm with --relay realization, then 64 x 50 Hz with the relay of samples as its peer,
+#            then 128 x 10 Hz with a discovery server.
 #
 # Usage: bench/run_benchmarks.sh [path/to/skein-bench]
 #   PARTS        which parts run (default "sim startup analyze"; add "scale" for the swarm)
@@ -135,4 +136,7 @@ if has_part scale; then
     --json "$out_dir/scale.json"
   "$python" "$root/tests/bench/swarm_scale_bench.py" --build "$build_dir" --security off \
     --relay samples --configs 16x50,64x50 --json "$out_dir/scale_samples.json"
+  # 130 participants finish discovering on two cores only through a server, in about 6-13 s.
+  "$python" "$root/tests/bench/swarm_scale_bench.py" --build "$build_dir" --security off \
+    --configs 128x10 --discovery server --startup-s 120 --flight-s 60 --json "$out_dir/scale_server.json"
 fi

@@ -530,7 +530,8 @@ def main():
     ap.add_argument("--startup-s", type=float, default=25.0,
                     help="seconds allowed from the first process to the mission start (each process's "
                          "start-up timeout: --mission-timeout, --startup-timeout, --match-timeout)")
-    ap.add_argument("--domain", type=int, default=90, help="DDS domain of the first configuration (+1 each)")
+    ap.add_argument("--domain", type=int, default=95,
+                    help="DDS domain of the first configuration (+1 each; the DDS tests use 71-94)")
     ap.add_argument("--k1", type=float, default=1.0, help="gain on the position error [1/s^2]")
     ap.add_argument("--k2", type=float, default=1.5, help="gain on the velocity error [1/s]")
     ap.add_argument("--spread-ticks", action="store_true",

@@ -87,10 +87,12 @@ def test_a_dead_agents_links_are_down_until_it_is_back(build_dir, domain, tmp_pa
     config = scenario_with(tmp_path, REALTIME, "dead", steps=500)  # 25 s
     restart = commands.agent_argv(build_dir, commands.shared_options(config, QOS, domain), 3, "realtime",
                                   str(tmp_path / "agent_3_again_stats.json"))
-    kill_at_s, back_at_s = 6.0, 14.0
+    # At recorded steps, not seconds after the start: a start-up that recovers from a stalled
+    # discovery (about 10 s more) must not see the agent killed before the mission flies.
+    kill_at_step, back_at_step = 20, 20 + int(8.0 / SIGMA_S)
     result = run(build_dir, domain, tmp_path, config, mode="realtime",
-                 actions=[kill_action("agent_3", after_s=kill_at_s),
-                          start_action("agent_3_again", restart, after_s=back_at_s)])
+                 actions=[kill_action("agent_3", at_step=kill_at_step),
+                          start_action("agent_3_again", restart, at_step=back_at_step)])
     assert result.ground_ok, "\n".join(result.report_lines())
     stats = result.netem_stats
     assert stats["presumed_dead"][:1] == [3], stats
