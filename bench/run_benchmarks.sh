@@ -12,9 +12,9 @@
 #            skein-agent --check-only CPU;
 #   analyze  bench/analyze_bench.sh: skein-analyze on the paper's config and 64/256-agent rings,
 #            with --general-path as the peer;
-#   scale    tests/bench/swarm_scale_bench.py (about 11 min, starts up to 130 processes): the realtime
+#   scale    tests/bench/swarm_scale_bench.py (about 12 min, starts up to 130 processes): the realtime
 #            swarm with --relay realization, then 64 x 50 Hz with the relay of samples as its peer,
-#            then 128 x 10 Hz with a discovery server.
+#            then 64 x 50 Hz (SCHED_FIFO loops) and 128 x 10 Hz with a discovery server.
 #
 # Usage: bench/run_benchmarks.sh [path/to/skein-bench]
 #   PARTS        which parts run (default "sim startup analyze"; add "scale" for the swarm)
@@ -136,7 +136,10 @@ if has_part scale; then
     --json "$out_dir/scale.json"
   "$python" "$root/tests/bench/swarm_scale_bench.py" --build "$build_dir" --security off \
     --relay samples --configs 16x50,64x50 --json "$out_dir/scale_samples.json"
-  # 130 participants finish discovering on two cores only through a server, in about 6-13 s.
+  # With a discovery server (130 participants finish discovering on two cores only through one,
+  # in about 6-13 s); 64 x 50 Hz also needs the loops at SCHED_FIFO priority to stay on time.
+  "$python" "$root/tests/bench/swarm_scale_bench.py" --build "$build_dir" --security off \
+    --configs 64x50 --discovery server --rt-priority 50 --flight-s 40 --json "$out_dir/scale_server_rt.json"
   "$python" "$root/tests/bench/swarm_scale_bench.py" --build "$build_dir" --security off \
     --configs 128x10 --discovery server --startup-s 120 --flight-s 60 --json "$out_dir/scale_server.json"
 fi
