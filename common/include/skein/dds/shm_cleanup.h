@@ -80,10 +80,10 @@ int FirstShmParticipantIdFree(const std::filesystem::path& dir, int domain_id,
 /// A participant id this process holds: a flock(LOCK_EX) on
 /// `<dir>/skein_participant_d<domain>_<id>.lock` for the reservation's lifetime, released by the
 /// kernel if the process dies. Processes that start together all see the same ports free (Fast
-/// DDS makes its lock files only later, inside create_participant), and 130 of them picking by
-/// FirstShmParticipantIdFree alone took duplicate ids: the later owner listened on no unicast
-/// port and never received a sample. The lock files are never deleted (unlinking a locked file
-/// lets two processes hold "the same" lock); they are empty. Move-only.
+/// DDS makes its lock files only later, inside create_participant). When 130 of them picked by
+/// FirstShmParticipantIdFree alone, up to 5 bound no unicast port of their own (`ss -uanp`) and
+/// never received the mission; with the reservation, none. The lock files are never deleted
+/// (unlinking a locked file lets two processes hold "the same" lock); they are empty. Move-only.
 class ShmParticipantIdReservation {
  public:
   ShmParticipantIdReservation() = default;
