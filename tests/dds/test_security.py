@@ -24,6 +24,9 @@ OFF_WARNING = "DDS SECURITY IS OFF"
 INTRUDER = "skein_intruder"
 # The impostor joins a running swarm: a run long enough (several seconds) to join it mid-way.
 IMPOSTOR_STEPS = 800
+# The observer, started with the swarm, must finish its secured discovery of netem (the busiest
+# peer) while link samples still flow: at 200 steps it once matched netem only at the end, in CI.
+OBSERVED_STEPS = 800
 JOIN_AFTER_S = 1.0
 # What Fast DDS's Access-Permissions logs (at its default level, error) when it refuses the writer.
 REFUSED = "skein_agent_2 partition not found in rule"
@@ -64,7 +67,7 @@ def test_a_participant_without_credentials_reads_and_writes_nothing(swarm, build
         peers.start("listen_observer", inject_argv(build_dir, domain, "--identity", "skein_observer", "--kind",
                                                    "listen", report=logs / "listen_observer.json"),
                     logs / "listen_observer.log")
-        result = swarm(CONFIG, steps=STEPS, qos=QOS)
+        result = swarm(CONFIG, steps=OBSERVED_STEPS, qos=QOS)
     assert not [e.report() for e in peers.ends().values() if e.failed]
 
     unauthenticated = read_json(logs / "listen_none.json")["received_by_writer"]
@@ -77,7 +80,7 @@ def test_a_participant_without_credentials_reads_and_writes_nothing(swarm, build
     written = read_json(logs / "write_none.json")
     assert written["sent"] > 0
     assert OFF_WARNING in (logs / "write_none.log").read_text(), "the unsecured peer said so"
-    assert_unaffected(build_dir, result, tmp_path)
+    assert_unaffected(build_dir, result, tmp_path, steps=OBSERVED_STEPS)
 
 
 @pytest.mark.skipif(SECURED_SKIP, reason=SECURED_SKIP_REASON)
