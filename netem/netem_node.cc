@@ -118,6 +118,7 @@ class NetemNode::Impl {
   }
 
   int Run(bool recover_stalls) {
+    recover_stalls_ = recover_stalls;
     const core::SwarmSpec& spec = network_.spec;
     spdlog::info("starting: N = {}, {} links, {}, tau_m = {}, seed {}, mode {}", spec.num_agents,
                  spec.edges.size(),
@@ -289,6 +290,9 @@ class NetemNode::Impl {
           status_out_.matched() >= 1) {
         return true;
       }
+      // An agent whose endpoints netem never discovers would hold the swarm here until the
+      // timeout; nothing has been stepped yet, so building netem again is safe.
+      if (recover_stalls_) dds::ThrowIfDiscoveryStalled(participant_);
       state_in_.Wait(std::chrono::milliseconds(50));
     }
     if (cli::StopRequested()) return false;
@@ -555,6 +559,7 @@ class NetemNode::Impl {
   ChangeAdmission admission_;
   std::optional<Liveness> liveness_;  // realtime
   dds::QosTiming timing_;
+  bool recover_stalls_ = false;  // this Run: throw dds::DiscoveryStalled from start-up waits
   dds::Participant participant_;
   dds::StateReaders state_in_;
   dds::MissionReader mission_in_;

@@ -31,7 +31,7 @@ class NetemNode {
 
   /// Waits for the mission and relays until it ends or a stop is requested; writes the stats
   /// file. With `recover_stalls`, throws dds::DiscoveryStalled if discovery stalls while it waits
-  /// for the mission. @returns the exit code.
+  /// for the mission or, in lockstep, for every agent's first state. @returns the exit code.
   int Run(bool recover_stalls = false);
 
  private:
