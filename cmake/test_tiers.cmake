@@ -21,3 +21,10 @@ endforeach()
 foreach(t IN LISTS SKEIN_REALTIME_ONLY_UNSANITIZED)
   set_property(TEST ${t} APPEND PROPERTY LABELS nosan)
 endforeach()
+# Run alone: Fast DDS 2.9's secured discovery between the test's own peers (an observer and two
+# unauthenticated intruders started with the swarm) fails under a second test's load. With two
+# busy loops beside it, 3 of 6 runs failed here (with and without the participant-id reservation);
+# alone, 9 of 9 passed.
+if(TEST dds.security)
+  set_tests_properties(dds.security PROPERTIES RUN_SERIAL TRUE)
+endif()
