@@ -24,7 +24,7 @@ endforeach()
 # Run alone: Fast DDS 2.9's secured discovery between the test's own peers (an observer and two
 # unauthenticated intruders started with the swarm) fails under a second test's load. With two
 # busy loops beside it, 3 of 6 runs failed here (with and without the participant-id reservation);
-# alone, 9 of 9 passed.
+# alone, 8 of 9 passed (the other: netem waiting for an agent's endpoints, now recovered).
 if(TEST dds.security)
   set_tests_properties(dds.security PROPERTIES RUN_SERIAL TRUE)
 endif()
