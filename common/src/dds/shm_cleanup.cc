@@ -140,7 +140,7 @@ ShmCleanupReport RemoveStaleShmFiles(const std::filesystem::path& dir,
     if (mapped->count(segment) != 0) {
       // A dead listener's port that a live sender still writes into: replacing it would leave
       // that sender writing into the unlinked old one (Fast DDS caches opened ports), and its
-      // id, whose lock file stays, is not given to a new participant (FirstShmParticipantIdFree).
+      // id, whose lock file stays, is not given to a new participant (ReserveShmParticipantId).
       report.mapped.push_back(segment);
       continue;
     }
@@ -179,14 +179,6 @@ bool UnicastPortsFree(const std::filesystem::path& dir, int domain_id, const Shm
 }
 
 }  // namespace
-
-int FirstShmParticipantIdFree(const std::filesystem::path& dir, int domain_id,
-                              const ShmPortNumbers& ports, int max_id) {
-  for (int id = 0; id <= max_id; ++id) {
-    if (UnicastPortsFree(dir, domain_id, ports, id)) return id;
-  }
-  return -1;
-}
 
 ShmParticipantIdReservation::ShmParticipantIdReservation(ShmParticipantIdReservation&& o) noexcept
     : id_(std::exchange(o.id_, -1)), lock_fd_(std::exchange(o.lock_fd_, -1)) {}

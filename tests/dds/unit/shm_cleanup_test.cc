@@ -189,18 +189,18 @@ TEST_F(ShmCleanupTest, KeepsAStaleGroupThatALiveProcessStillMaps) {
   EXPECT_FALSE(fs::exists(dir_ / "fastrtps_port7421"));
 }
 
-TEST_F(ShmCleanupTest, TheFirstFreeParticipantIdSkipsPortsWithALockFile) {
+TEST_F(ShmCleanupTest, TheReservedParticipantIdSkipsPortsWithALockFile) {
   // Domain 5: participant k listens on 8660 + 2k (metatraffic) and 8661 + 2k (user).
-  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), 0);
+  EXPECT_EQ(ReserveShmParticipantId(dir_, 5).id(), 0);
   Touch(dir_ / "fastrtps_port8660_el");  // k = 0: a listener's (live or dead) metatraffic port
-  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), 1);
+  EXPECT_EQ(ReserveShmParticipantId(dir_, 5).id(), 1);
   Touch(dir_ / "fastrtps_port8663_sl");  // k = 1: its user port
-  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), 2);
+  EXPECT_EQ(ReserveShmParticipantId(dir_, 5).id(), 2);
   Touch(dir_ / "fastrtps_port8664");  // k = 2: a port closed cleanly, no lock: reusable
   Touch(dir_ / "fastrtps_port8665");
-  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), 2);
-  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 6), 0) << "another domain's ports";
-  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5, {}, 1), -1) << "none free up to max_id";
+  EXPECT_EQ(ReserveShmParticipantId(dir_, 5).id(), 2);
+  EXPECT_EQ(ReserveShmParticipantId(dir_, 6).id(), 0) << "another domain's ports";
+  EXPECT_EQ(ReserveShmParticipantId(dir_, 5, {}, 1).id(), -1) << "none free up to max_id";
 }
 
 TEST_F(ShmCleanupTest, AHostCanHoldMoreThan120Participants) {
@@ -208,17 +208,18 @@ TEST_F(ShmCleanupTest, AHostCanHoldMoreThan120Participants) {
   // one is 120, whose ports (8900, 8901) lie in domain 6's range.
   for (int k = 0; k < 120; ++k)
     Touch(dir_ / ("fastrtps_port" + std::to_string(8660 + 2 * k) + "_el"));
-  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), 120);
+  EXPECT_EQ(ReserveShmParticipantId(dir_, 5).id(), 120);
   for (int k = 120; k <= kMaxShmParticipantId; ++k) {
     Touch(dir_ / ("fastrtps_port" + std::to_string(8660 + 2 * k) + "_el"));
   }
-  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), -1);
+  EXPECT_EQ(ReserveShmParticipantId(dir_, 5).id(), -1);
 }
 
 TEST_F(ShmCleanupTest, AReservedParticipantIdIsNotGivenTwiceUntilReleased) {
   ShmParticipantIdReservation first = ReserveShmParticipantId(dir_, 5);
   EXPECT_EQ(first.id(), 0);
-  EXPECT_EQ(FirstShmParticipantIdFree(dir_, 5), 0) << "Fast DDS has made no port files yet";
+  EXPECT_FALSE(fs::exists(dir_ / "fastrtps_port8660_el")) << "Fast DDS has made no port files yet";
+  EXPECT_EQ(ReserveShmParticipantId(dir_, 5).id(), 1) << "0 is reserved, though no port says so";
   Touch(dir_ / "fastrtps_port8662_el");  // k = 1 taken by a Fast DDS listener
   {
     const ShmParticipantIdReservation second = ReserveShmParticipantId(dir_, 5);

@@ -69,19 +69,11 @@ struct ShmPortNumbers {
 /// matched nobody.
 inline constexpr int kMaxShmParticipantId = 239;
 
-/// The lowest participant id, 0..max_id, neither of whose unicast ports in `dir` has a lock file
-/// (`_el`/`_sl`), or -1. Fast DDS's own choice reuses a dead listener's port, whose lock is free;
-/// a live sender that cached that port (and missed the death) then writes into the one the new
-/// participant replaced, and never reaches it. A port without a lock file (closed cleanly) is
-/// fine to reuse. Never throws.
-int FirstShmParticipantIdFree(const std::filesystem::path& dir, int domain_id,
-                              const ShmPortNumbers& ports = {}, int max_id = kMaxShmParticipantId);
-
 /// A participant id this process holds: a flock(LOCK_EX) on
 /// `<dir>/skein_participant_d<domain>_<id>.lock` for the reservation's lifetime, released by the
 /// kernel if the process dies. Processes that start together all see the same ports free (Fast
 /// DDS makes its lock files only later, inside create_participant). When 130 of them picked by
-/// FirstShmParticipantIdFree alone, up to 5 bound no unicast port of their own (`ss -uanp`) and
+/// the port lock files alone, up to 5 bound no unicast port of their own (`ss -uanp`) and
 /// never received the mission; with the reservation, none. The lock files are never deleted
 /// (unlinking a locked file lets two processes hold "the same" lock); they are empty. Move-only.
 class ShmParticipantIdReservation {
@@ -99,9 +91,12 @@ class ShmParticipantIdReservation {
   int lock_fd_ = -1;
 };
 
-/// The lowest id that FirstShmParticipantIdFree would accept and no other live process has
-/// reserved here, reserved; id -1 if there is none (or `dir` cannot hold lock files). Never
-/// throws.
+/// The lowest participant id, 0..max_id, neither of whose unicast ports in `dir` has a lock file
+/// (`_el`/`_sl`) and which no other live process has reserved here, reserved; id -1 if there is
+/// none (or `dir` cannot hold lock files). Fast DDS's own choice reuses a dead listener's port,
+/// whose lock is free; a live sender that cached that port (and missed the death) then writes into
+/// the one the new participant replaced, and never reaches it. A port without a lock file (closed
+/// cleanly) is fine to reuse. Never throws.
 ShmParticipantIdReservation ReserveShmParticipantId(const std::filesystem::path& dir, int domain_id,
                                                     const ShmPortNumbers& ports = {},
                                                     int max_id = kMaxShmParticipantId);
