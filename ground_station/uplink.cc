@@ -8,6 +8,7 @@
 #include <thread>
 #include <utility>
 
+#include "skein/core/vec3.h"
 #include "skein/crtp/generic_commander.h"
 #include "skein/crtp/high_level_commander.h"
 #include "skein/crtp/memory.h"
@@ -36,10 +37,6 @@ struct Uplink::Uav {
 };
 
 namespace {
-
-double Distance(const core::Vec3& a, const std::array<double, 3>& b) {
-  return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
-}
 
 bool Inside(const config::RoomBox& box, const core::Vec3& p) {
   for (int k = 0; k < 3; ++k) {
@@ -191,7 +188,7 @@ void Uplink::Track(Uav& uav, const core::Vec3& setpoint_R) {
   const auto& pose = uav.client->pose();
   if (!pose || pose->received == uav.last_pose_received) return;
   uav.last_pose_received = pose->received;
-  const double e = Distance(setpoint_R, pose->p_m);
+  const double e = core::Distance(setpoint_R, pose->p_m);
   ++uav.poses;
   uav.error_sq_sum += e * e;
   uav.error_max = std::max(uav.error_max, e);

@@ -7,6 +7,7 @@
 
 #include "ground_station/setpoint_source.h"
 #include "skein/core/simulator.h"
+#include "skein/core/vec3.h"
 
 namespace skein::ground {
 
@@ -20,10 +21,6 @@ namespace {
 
 core::Vec3 Lerp(const core::Vec3& a, const core::Vec3& b, double s) {
   return {a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2])};
-}
-
-double Distance(const core::Vec3& a, const core::Vec3& b) {
-  return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
 }
 
 }  // namespace
@@ -57,7 +54,7 @@ UplinkPlan PlanUplink(const core::SwarmSpec& spec, const config::Fleet& fleet) {
   for (std::size_t r = 0; r < fleet.robots.size(); ++r) {
     core::Vec3 hover = fleet.robots[r].initial_position_m;
     hover[2] += u.takeoff_height_m;
-    longest_m = std::max(longest_m, Distance(hover, mission[r][0]));
+    longest_m = std::max(longest_m, core::Distance(hover, mission[r][0]));
     plan.mission_start_R.push_back(mission[r][0]);
   }
   plan.timeline.go_to_s =

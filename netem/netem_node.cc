@@ -69,12 +69,6 @@ struct SetEndpoints {
 
 bool ChangesNetwork(const config::NetemChange& c) { return c.p || c.tau_max_steps || c.links; }
 
-// A change admitted and waiting for its step, with who sent it.
-struct PendingChange {
-  dds::NetemChangeReport report;
-  std::string requester;
-};
-
 }  // namespace
 
 class NetemNode::Impl {
@@ -570,6 +564,12 @@ class NetemNode::Impl {
   ClockWriter clock_out_;
   msg::LinkStatus status_msg_;
   dds::MissionInfo mission_;
+  // A change admitted and waiting for its step, with who sent it. Nested, not in the anonymous
+  // namespace: a member of Impl (external linkage) must not have an internal-linkage type.
+  struct PendingChange {
+    dds::NetemChangeReport report;
+    std::string requester;
+  };
   std::vector<PendingChange> pending_;
   std::optional<dds::NetemConfigReport> last_config_;
   std::vector<std::pair<int, std::int64_t>> fresh_;

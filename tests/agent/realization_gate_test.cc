@@ -16,19 +16,19 @@
 namespace skein::agent {
 namespace {
 
-constexpr std::int64_t kSigmaNs = 20'000'000;  // 50 Hz
-constexpr std::int64_t kStart = 1'000'000'000'000;
+constexpr std::int64_t kGateSigmaNs = 20'000'000;  // 50 Hz
+constexpr std::int64_t kGateStartNs = 1'000'000'000'000;
 constexpr const char* kNetem = dds::kNetemParticipantName;
 
 core::AgentState State(double x) { return {{x, 0, 0}, {0, 0, 0}}; }
-std::int64_t Source(std::int64_t s) { return kStart + s * kSigmaNs + 300'000; }
+std::int64_t Source(std::int64_t s) { return kGateStartNs + s * kGateSigmaNs + 300'000; }
 
 // A ring of 5: agent index 2 (id 3) has neighbours 1 and 3 (ids 2 and 4).
 class RealizationGateTest : public ::testing::Test {
  protected:
   RealizationGateTest()
       : topology_(5, {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 0}}),
-        gate_(topology_, 2, 8, 4, kSigmaNs) {}
+        gate_(topology_, 2, 8, 4, kGateSigmaNs) {}
   // Every link up with delay `d` in both directions, except those listed as down.
   static dds::LinkStatusReport Status(std::int64_t step, int d, std::set<int> down = {}) {
     dds::LinkStatusReport r;
@@ -54,8 +54,8 @@ TEST_F(RealizationGateTest, HoldsEachStateForItsLinksDelay) {
   ASSERT_EQ(gate_.OfferStatus(kNetem, Status(10, 2)), StatusVerdict::kAccepted);
   gate_.OfferState(1, 10, Source(10), State(1.5));
   gate_.OfferState(3, 10, Source(10), State(3.5));
-  EXPECT_TRUE(Release(Source(10) + 2 * kSigmaNs - 1).empty());  // 1 ns early
-  const auto out = Release(Source(10) + 2 * kSigmaNs);
+  EXPECT_TRUE(Release(Source(10) + 2 * kGateSigmaNs - 1).empty());  // 1 ns early
+  const auto out = Release(Source(10) + 2 * kGateSigmaNs);
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].j, 1);
   EXPECT_EQ(out[1].j, 3);
@@ -87,11 +87,11 @@ TEST_F(RealizationGateTest, EachDirectionHasItsOwnDelay) {
   ASSERT_EQ(gate_.OfferStatus(kNetem, s), StatusVerdict::kAccepted);
   gate_.OfferState(1, 7, Source(7), State(1));
   gate_.OfferState(3, 7, Source(7), State(3));
-  auto out = Release(Source(7) + kSigmaNs);
+  auto out = Release(Source(7) + kGateSigmaNs);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].j, 3);
   EXPECT_EQ(out[0].delay_steps, 1);
-  out = Release(Source(7) + 3 * kSigmaNs);
+  out = Release(Source(7) + 3 * kGateSigmaNs);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].j, 1);
   EXPECT_EQ(out[0].delay_steps, 3);
@@ -103,8 +103,8 @@ TEST_F(RealizationGateTest, ALinkListedHighIdFirstReadsItsDelaysThatWay) {
   s.links[2] = {4, 3, true, 2, 0};
   ASSERT_EQ(gate_.OfferStatus(kNetem, s), StatusVerdict::kAccepted);
   gate_.OfferState(3, 8, Source(8), State(3));
-  EXPECT_TRUE(Release(Source(8) + kSigmaNs).empty());
-  const auto out = Release(Source(8) + 2 * kSigmaNs);
+  EXPECT_TRUE(Release(Source(8) + kGateSigmaNs).empty());
+  const auto out = Release(Source(8) + 2 * kGateSigmaNs);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].delay_steps, 2);
 }
@@ -170,7 +170,7 @@ TEST_F(RealizationGateTest, RefusesLyingStatusesWholeAndKeepsTheFirstOpinion) {
   ASSERT_EQ(gate_.OfferStatus(kNetem, with(good, 4, {1, 5, true, 99, 99})),
             StatusVerdict::kAccepted);
   EXPECT_EQ(gate_.OfferStatus(kNetem, Status(9, 0, {1})), StatusVerdict::kDuplicate);
-  const auto out = Release(Source(9) + kSigmaNs);  // the first opinion: up, delay 1
+  const auto out = Release(Source(9) + kGateSigmaNs);  // the first opinion: up, delay 1
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].delay_steps, 1);
 }
@@ -186,7 +186,7 @@ TEST(RealizationGateRandomTest, ReleasesWhatNetemsHoldWouldHaveReleased) {
   const core::Topology topology(n, edges);
   const int self = 0;  // neighbours 1, 3, 6
   const int tau = 3;
-  RealizationGate gate(topology, self, 12, tau, kSigmaNs);
+  RealizationGate gate(topology, self, 12, tau, kGateSigmaNs);
   std::mt19937_64 rng(7);
   core::NetworkRealization r;
   r.link_alive.resize(static_cast<std::size_t>(topology.num_edges()));
@@ -201,7 +201,7 @@ TEST(RealizationGateRandomTest, ReleasesWhatNetemsHoldWouldHaveReleased) {
     for (auto& d : r.channel_delay) d = static_cast<int>(rng() % (tau + 1));
     dds::MakeLinkStatus(topology, r, &wire);
     const std::int64_t source =
-        kStart + s * kSigmaNs + static_cast<std::int64_t>(rng() % 5'000'000);
+        kGateStartNs + s * kGateSigmaNs + static_cast<std::int64_t>(rng() % 5'000'000);
     // Sometimes the draw comes after the states, sometimes before.
     const bool draw_first = rng() % 2 == 0;
     if (draw_first) {
@@ -212,14 +212,15 @@ TEST(RealizationGateRandomTest, ReleasesWhatNetemsHoldWouldHaveReleased) {
       const int e = topology.neighbour_edges_begin(self)[k];
       gate.OfferState(j, s, source, State(static_cast<double>(s)));
       if (r.link_alive[static_cast<std::size_t>(e)]) {
-        due.emplace_back(source + r.channel_delay[core::Topology::ChannelId(e, j, self)] * kSigmaNs,
-                         j, s);
+        due.emplace_back(
+            source + r.channel_delay[core::Topology::ChannelId(e, j, self)] * kGateSigmaNs, j, s);
       }
     }
     if (!draw_first) {
       ASSERT_EQ(gate.OfferStatus(kNetem, dds::FromMsg(wire)), StatusVerdict::kAccepted);
     }
-    const std::int64_t now = kStart + s * kSigmaNs + static_cast<std::int64_t>(rng() % kSigmaNs);
+    const std::int64_t now =
+        kGateStartNs + s * kGateSigmaNs + static_cast<std::int64_t>(rng() % kGateSigmaNs);
     std::vector<ReleasedState> out;
     gate.ReleaseDue(now, &out);
     for (const ReleasedState& x : out) {

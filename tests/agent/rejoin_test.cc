@@ -13,18 +13,20 @@ namespace skein::agent {
 namespace {
 
 constexpr std::int64_t kSigma = 50'000'000;  // 0.05 s
-constexpr std::int64_t kStart = 1'000'000'000'000;
+constexpr std::int64_t kRejoinStartNs = 1'000'000'000'000;
 
 core::SwarmSpec Realtime() {
   return config::LoadSwarmSpec(std::string(SKEIN_TEST_DATA_DIR) + "/realtime_sigma005.yaml");
 }
 
 TEST(RejoinTest, TheStepFollowsTheMissionClock) {
-  EXPECT_EQ(RejoinStep(kStart, kSigma, kStart - 1, 400), 0);  // not started: from step 0
-  EXPECT_EQ(RejoinStep(kStart, kSigma, kStart, 400), 1);      // step 0 is due now: too late
-  EXPECT_EQ(RejoinStep(kStart, kSigma, kStart + 10 * kSigma - 1, 400), 10);
-  EXPECT_EQ(RejoinStep(kStart, kSigma, kStart + 10 * kSigma, 400), 11);
-  EXPECT_EQ(RejoinStep(kStart, kSigma, kStart + 1000 * kSigma, 400), 400);  // over
+  EXPECT_EQ(RejoinStep(kRejoinStartNs, kSigma, kRejoinStartNs - 1, 400),
+            0);  // not started: from step 0
+  EXPECT_EQ(RejoinStep(kRejoinStartNs, kSigma, kRejoinStartNs, 400),
+            1);  // step 0 is due now: too late
+  EXPECT_EQ(RejoinStep(kRejoinStartNs, kSigma, kRejoinStartNs + 10 * kSigma - 1, 400), 10);
+  EXPECT_EQ(RejoinStep(kRejoinStartNs, kSigma, kRejoinStartNs + 10 * kSigma, 400), 11);
+  EXPECT_EQ(RejoinStep(kRejoinStartNs, kSigma, kRejoinStartNs + 1000 * kSigma, 400), 400);  // over
   EXPECT_EQ(RejoinListenNs(kSigma, 100'000'000), 200'000'000);
 }
 
@@ -56,7 +58,7 @@ TEST(RejoinTest, AnAgentCoreRejoinsAtTheStepWithItsNeighboursEstimate) {
   AgentCore core(spec, 3);  // neighbours 2 and 4 on the ring
   core.BeginRejoin(200);
   EXPECT_EQ(core.step(), 200);
-  const std::int64_t due = kStart + 200 * kSigma;
+  const std::int64_t due = kRejoinStartNs + 200 * kSigma;
   for (const int src : {2, 4}) {
     dds::RelayedSample s;
     s.src = src;

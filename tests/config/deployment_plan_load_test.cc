@@ -11,31 +11,25 @@
 
 #include <gtest/gtest.h>
 
+#include "config_test_util.h"
 #include "skein/config/load.h"
 #include "skein/core/deployment_plan.h"
 #include "skein/core/reference.h"
+#include "skein/core/vec3.h"
 
 namespace skein::config {
 namespace {
 
+using core::Distance;
 using core::SwarmSpec;
 using core::Vec3;
-
-const std::string kConfigDir = SKEIN_CONFIG_DIR;
-constexpr char kSource[] = "scenario.yaml";
-
-SwarmSpec LoadShipped(const std::string& file) { return LoadSwarmSpec(kConfigDir + "/" + file); }
-
-double Distance(const Vec3& a, const Vec3& b) {
-  return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
-}
 
 TEST(DeploymentPlanLoad, Case2GroupsEqualsTheHandWrittenCase2BitForBit) {
   // Given the paper's case 2 as a plan and as hand-written trajectories + offsets, the references
   // r_i(t) = f_i(t) + h_i(t) agree bit for bit at every step (so skein-sim and every process fly
   // the same mission from either file), and h_i + f_i ends on the printed O_i.
-  const SwarmSpec plan = LoadShipped("deploy_case2_groups.yaml");
-  const SwarmSpec hand = LoadShipped("paper_deployment_case2.yaml");
+  const SwarmSpec plan = testing::LoadShippedScenario("deploy_case2_groups.yaml");
+  const SwarmSpec hand = testing::LoadShippedScenario("paper_deployment_case2.yaml");
   ASSERT_TRUE(plan.deployment_plan);
   EXPECT_FALSE(hand.deployment_plan);
   EXPECT_EQ(plan.formation.kind, core::FormationSpec::Kind::kOffsets);
@@ -59,7 +53,7 @@ TEST(DeploymentPlanLoad, Case2GroupsEqualsTheHandWrittenCase2BitForBit) {
 TEST(DeploymentPlanLoad, Case1AssignTakesTheShortestTotalDistance) {
   // Given the paper's four case-1 targets, unordered, and the UAVs' positions: the plan's targets
   // are a permutation of them whose total distance is the minimum over all 24 (brute force here).
-  const SwarmSpec spec = LoadShipped("deploy_case1_assign.yaml");
+  const SwarmSpec spec = testing::LoadShippedScenario("deploy_case1_assign.yaml");
   ASSERT_TRUE(spec.deployment_plan);
   const std::vector<Vec3> paper = {{10, 0, 0}, {25, 8.66, 0}, {25, -8.66, 0}, {0, 0, 0}};
   const std::vector<Vec3>& starts = spec.initial.positions;
@@ -100,17 +94,10 @@ TEST(DeploymentPlanLoad, Case1AssignTakesTheShortestTotalDistance) {
 
 // ---- Bad plans -----------------------------------------------------------------------------
 
-constexpr char kHead[] = "num_agents: 4\nsigma: 0.2\nedges: []\n";  // lines 1-3
+constexpr char kPlanHead[] = "num_agents: 4\nsigma: 0.2\nedges: []\n";  // lines 1-3
 
-void ExpectError(const std::string& plan, const std::string& pattern) {
-  const std::string text = std::string(kHead) + plan;
-  try {
-    ParseSwarmSpec(text, kSource);
-    ADD_FAILURE() << "expected ConfigError matching /" << pattern << "/ for:\n" << text;
-  } catch (const ConfigError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern)))
-        << "message: " << e.what() << "\npattern: " << pattern;
-  }
+void ExpectPlanError(const std::string& plan, const std::string& pattern) {
+  testing::ExpectScenarioError(std::string(kPlanHead) + plan, pattern);
 }
 
 constexpr char kTargets[] =
@@ -126,8 +113,8 @@ constexpr char kGroups[] =
 
 TEST(DeploymentPlanLoad, MinimalIndependentPlan) {
   const SwarmSpec spec = ParseSwarmSpec(
-      std::string(kHead) + "deployment_plan:\n  case: independent\n  speed: 0.5\n" + kTargets,
-      kSource);
+      std::string(kPlanHead) + "deployment_plan:\n  case: independent\n  speed: 0.5\n" + kTargets,
+      testing::kScenarioSource);
   ASSERT_EQ(spec.deployment.size(), 4u);
   EXPECT_EQ(spec.deployment[1].target, (Vec3{25, 8.66, 0}));
   // 26.457 m at 0.5 m/s: 52.9 s, rounded up to 265 steps; v = d / 53 s.
@@ -136,12 +123,12 @@ TEST(DeploymentPlanLoad, MinimalIndependentPlan) {
 }
 
 TEST(DeploymentPlanLoad, NegativeSpeed) {
-  ExpectError(std::string("deployment_plan:\n  case: independent\n  speed: -0.5\n") + kTargets,
-              R"(^scenario\.yaml:6:10: deployment_plan\.speed: must be > 0, got -0.5)");
+  ExpectPlanError(std::string("deployment_plan:\n  case: independent\n  speed: -0.5\n") + kTargets,
+                  R"(^scenario\.yaml:6:10: deployment_plan\.speed: must be > 0, got -0.5)");
 }
 
 TEST(DeploymentPlanLoad, TargetCountMismatch) {
-  ExpectError(
+  ExpectPlanError(
       "deployment_plan:\n  case: independent\n  speed: 0.5\n  assign: false\n"
       "  targets: [[10, 0, 0], [25, 8.66, 0], [25, -8.66, 0]]\n",
       R"(^scenario\.yaml:8:12: deployment_plan\.targets: expected 4 entries \(one per )"
@@ -149,86 +136,94 @@ TEST(DeploymentPlanLoad, TargetCountMismatch) {
 }
 
 TEST(DeploymentPlanLoad, UnknownProfileKind) {
-  ExpectError(std::string("deployment_plan:\n  case: independent\n  duration: 50\n"
-                          "  profile: {kind: cubic}\n") +
-                  kTargets,
-              R"(^scenario\.yaml:7:19: deployment_plan\.profile\.kind: unknown kind 'cubic' )"
-              R"(\(allowed: constant_velocity, min_jerk, trapezoid\))");
-  ExpectError(std::string("deployment_plan:\n  case: formation\n") + kTargets,
-              R"(^scenario\.yaml:5:9: deployment_plan\.case: unknown case 'formation' )"
-              R"(\(allowed: independent, sub_formations\))");
+  ExpectPlanError(std::string("deployment_plan:\n  case: independent\n  duration: 50\n"
+                              "  profile: {kind: cubic}\n") +
+                      kTargets,
+                  R"(^scenario\.yaml:7:19: deployment_plan\.profile\.kind: unknown kind 'cubic' )"
+                  R"(\(allowed: constant_velocity, min_jerk, trapezoid\))");
+  ExpectPlanError(std::string("deployment_plan:\n  case: formation\n") + kTargets,
+                  R"(^scenario\.yaml:5:9: deployment_plan\.case: unknown case 'formation' )"
+                  R"(\(allowed: independent, sub_formations\))");
 }
 
 TEST(DeploymentPlanLoad, GroupWithAnUnknownUav) {
-  ExpectError(std::string(kGroups) + "    - {uavs: [3, 7], area: [25, -8.66, 0]}\n",
-              R"(^scenario\.yaml:9:18: deployment_plan\.groups\[1\]\.uavs\[1\]: agent 7 does not )"
-              R"(exist \(agent ids are 1\.\.4\))");
+  ExpectPlanError(
+      std::string(kGroups) + "    - {uavs: [3, 7], area: [25, -8.66, 0]}\n",
+      R"(^scenario\.yaml:9:18: deployment_plan\.groups\[1\]\.uavs\[1\]: agent 7 does not )"
+      R"(exist \(agent ids are 1\.\.4\))");
 }
 
 TEST(DeploymentPlanLoad, UavInTwoGroups) {
-  ExpectError(std::string(kGroups) + "    - {uavs: [2, 3, 4], area: [25, -8.66, 0]}\n",
-              R"(^scenario\.yaml:9:15: deployment_plan\.groups\[1\]\.uavs\[0\]: UAV 2 is already )"
-              R"(in deployment_plan\.groups\[0\] \(a UAV belongs to exactly one group\))");
+  ExpectPlanError(
+      std::string(kGroups) + "    - {uavs: [2, 3, 4], area: [25, -8.66, 0]}\n",
+      R"(^scenario\.yaml:9:15: deployment_plan\.groups\[1\]\.uavs\[0\]: UAV 2 is already )"
+      R"(in deployment_plan\.groups\[0\] \(a UAV belongs to exactly one group\))");
 }
 
 TEST(DeploymentPlanLoad, UavInNoGroupAndOffsetCount) {
-  ExpectError(std::string(kGroups) + "    - {uavs: [3], area: [25, -8.66, 0]}\n",
-              R"(^scenario\.yaml:8:5: deployment_plan\.groups: UAV 4 is in no group)");
-  ExpectError(
+  ExpectPlanError(std::string(kGroups) + "    - {uavs: [3], area: [25, -8.66, 0]}\n",
+                  R"(^scenario\.yaml:8:5: deployment_plan\.groups: UAV 4 is in no group)");
+  ExpectPlanError(
       std::string(kGroups) + "    - {uavs: [3, 4], area: [25, -8.66, 0], offsets: [[0, 0, 0]]}\n",
       R"(^scenario\.yaml:9:53: deployment_plan\.groups\[1\]\.offsets: expected 2 offsets)");
 }
 
 TEST(DeploymentPlanLoad, TimingAndProfileErrors) {
   const std::string head = "deployment_plan:\n  case: independent\n";  // lines 4-5
-  ExpectError(head + "  speed: 0.5\n  profile: {kind: min_jerk, v_max: 1}\n" + kTargets,
-              R"(^scenario\.yaml:6:10: deployment_plan\.speed: 'speed' applies to profile kind )"
-              R"('constant_velocity' only)");
-  ExpectError(head + "  speed: 0.5\n  duration: 50\n" + kTargets,
-              R"(^scenario\.yaml:7:13: deployment_plan\.duration: give either 'speed' or )"
-              R"('duration', not both)");
-  ExpectError(head + "  duration: 10\n  profile: {kind: min_jerk, v_max: 1}\n" + kTargets,
-              R"(^scenario\.yaml:6:13: deployment_plan\.duration: UAV 1: duration 10 s is too )"
-              R"(short \(10 m under v_max = 1 m/s, a_max = inf m/s\^2 takes at least 18\.75 s\))");
-  ExpectError(head + "  speed: 2\n  profile: {kind: constant_velocity, v_max: 1}\n" + kTargets,
-              R"(^scenario\.yaml:6:10: deployment_plan\.speed: UAV 1: speed 2 m/s exceeds )"
-              R"(v_max = 1 m/s)");
-  ExpectError(head + "  profile: {kind: trapezoid, v_max: 1}\n" + kTargets,
-              R"(^scenario\.yaml:6:12: deployment_plan\.profile\.a_max: required key 'a_max' is )"
-              R"(missing)");
-  ExpectError(head + "  profile: {kind: constant_velocity, a_max: 1}\n" + kTargets,
-              R"(^scenario\.yaml:6:38: deployment_plan\.profile\.a_max: unknown key 'a_max' for )"
-              R"(profile kind 'constant_velocity'; it starts with a velocity step)");
-  ExpectError(head + "  profile: {kind: min_jerk}\n" + kTargets,
-              R"(^scenario\.yaml:5:3: deployment_plan: UAV 1: min_jerk needs a duration, v_max )"
-              R"(or a_max)");
+  ExpectPlanError(
+      head + "  speed: 0.5\n  profile: {kind: min_jerk, v_max: 1}\n" + kTargets,
+      R"(^scenario\.yaml:6:10: deployment_plan\.speed: 'speed' applies to profile kind )"
+      R"('constant_velocity' only)");
+  ExpectPlanError(head + "  speed: 0.5\n  duration: 50\n" + kTargets,
+                  R"(^scenario\.yaml:7:13: deployment_plan\.duration: give either 'speed' or )"
+                  R"('duration', not both)");
+  ExpectPlanError(
+      head + "  duration: 10\n  profile: {kind: min_jerk, v_max: 1}\n" + kTargets,
+      R"(^scenario\.yaml:6:13: deployment_plan\.duration: UAV 1: duration 10 s is too )"
+      R"(short \(10 m under v_max = 1 m/s, a_max = inf m/s\^2 takes at least 18\.75 s\))");
+  ExpectPlanError(head + "  speed: 2\n  profile: {kind: constant_velocity, v_max: 1}\n" + kTargets,
+                  R"(^scenario\.yaml:6:10: deployment_plan\.speed: UAV 1: speed 2 m/s exceeds )"
+                  R"(v_max = 1 m/s)");
+  ExpectPlanError(
+      head + "  profile: {kind: trapezoid, v_max: 1}\n" + kTargets,
+      R"(^scenario\.yaml:6:12: deployment_plan\.profile\.a_max: required key 'a_max' is )"
+      R"(missing)");
+  ExpectPlanError(
+      head + "  profile: {kind: constant_velocity, a_max: 1}\n" + kTargets,
+      R"(^scenario\.yaml:6:38: deployment_plan\.profile\.a_max: unknown key 'a_max' for )"
+      R"(profile kind 'constant_velocity'; it starts with a velocity step)");
+  ExpectPlanError(
+      head + "  profile: {kind: min_jerk}\n" + kTargets,
+      R"(^scenario\.yaml:5:3: deployment_plan: UAV 1: min_jerk needs a duration, v_max )"
+      R"(or a_max)");
 }
 
 TEST(DeploymentPlanLoad, AssignNeedsStartsAndSectionsExcludeEachOther) {
-  ExpectError(
+  ExpectPlanError(
       "deployment_plan:\n  case: independent\n  speed: 1\n"
       "  targets: [[10, 0, 0], [25, 8.66, 0], [25, -8.66, 0], [0, 0, 0]]\n",
       R"(^scenario\.yaml:5:3: deployment_plan: assigning targets needs the UAVs' start )"
       R"(positions)");
   // With starts it assigns.
   const SwarmSpec spec =
-      ParseSwarmSpec(std::string(kHead) +
+      ParseSwarmSpec(std::string(kPlanHead) +
                          "deployment_plan:\n  case: independent\n  speed: 1\n"
                          "  starts: [[24, 8, 0], [1, 0, 0], [9, 0, 0], [24, -8, 0]]\n"
                          "  targets: [[10, 0, 0], [25, 8.66, 0], [25, -8.66, 0], [0, 0, 0]]\n",
-                     kSource);
+                     testing::kScenarioSource);
   EXPECT_EQ(spec.deployment[0].target, (Vec3{25, 8.66, 0}));
   EXPECT_EQ(spec.deployment[1].target, (Vec3{0, 0, 0}));
   EXPECT_EQ(spec.deployment[2].target, (Vec3{10, 0, 0}));
   EXPECT_EQ(spec.deployment[3].target, (Vec3{25, -8.66, 0}));
-  ExpectError(std::string("formation: {kind: line}\ndeployment_plan:\n  case: independent\n"
-                          "  speed: 1\n") +
-                  kTargets,
-              R"(^scenario\.yaml:4:12: formation: give either 'formation' or 'deployment_plan', )"
-              R"(not both)");
-  ExpectError(std::string("deployment_plan:\n  case: independent\n  groups: []\n") + kTargets,
-              R"(^scenario\.yaml:6:3: deployment_plan\.groups: unknown key 'groups' for case )"
-              R"('independent')");
+  ExpectPlanError(
+      std::string("formation: {kind: line}\ndeployment_plan:\n  case: independent\n"
+                  "  speed: 1\n") +
+          kTargets,
+      R"(^scenario\.yaml:4:12: formation: give either 'formation' or 'deployment_plan', )"
+      R"(not both)");
+  ExpectPlanError(std::string("deployment_plan:\n  case: independent\n  groups: []\n") + kTargets,
+                  R"(^scenario\.yaml:6:3: deployment_plan\.groups: unknown key 'groups' for case )"
+                  R"('independent')");
 }
 
 }  // namespace

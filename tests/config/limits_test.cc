@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "config_test_util.h"
 #include "skein/config/load.h"
 #include "skein/core/sample_check.h"
 #include "skein/core/swarm_spec.h"
@@ -17,7 +18,7 @@
 namespace skein::config {
 namespace {
 
-const std::string kDataDir = SKEIN_TEST_DATA_DIR;
+using testing::kDataDir;
 
 // A valid scenario with one line replaced: `key: value` at the top level or under a section.
 std::string Scenario(const std::string& extra_top = "", const std::string& t_m = "0.4",

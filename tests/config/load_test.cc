@@ -12,17 +12,23 @@
 
 #include <gtest/gtest.h>
 
+#include "config_test_util.h"
+#include "skein/core/vec3.h"
+
 namespace skein::config {
 namespace {
 
 using core::DelaySpec;
 using core::FormationSpec;
 using core::LinkModelSpec;
+using core::Norm;
 using core::SwarmSpec;
 using core::Vec3;
-
-const std::string kConfigDir = SKEIN_CONFIG_DIR;
-const std::string kDataDir = SKEIN_TEST_DATA_DIR;
+using testing::ExpectScenarioError;
+using testing::kConfigDir;
+using testing::kDataDir;
+using testing::kScenarioSource;
+using testing::LoadShippedScenario;
 
 // The paper's experiment settings (Section IV).
 constexpr int kN = 4;
@@ -30,15 +36,11 @@ constexpr double kSigma = 0.2;
 constexpr double kK1 = 0.08;
 constexpr double kK2 = 0.13;
 
-SwarmSpec LoadShipped(const std::string& file) { return LoadSwarmSpec(kConfigDir + "/" + file); }
-
 void ExpectVec(const Vec3& actual, double x, double y, double z, double tol = 1e-12) {
   EXPECT_NEAR(actual[0], x, tol);
   EXPECT_NEAR(actual[1], y, tol);
   EXPECT_NEAR(actual[2], z, tol);
 }
-
-double Norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 void ExpectPaperCommon(const SwarmSpec& spec) {
   EXPECT_EQ(spec.num_agents, kN);
@@ -85,7 +87,7 @@ void ExpectNoDelays(const SwarmSpec& spec) {
 }
 
 TEST(ShippedScenarios, PaperFixed) {
-  const SwarmSpec spec = LoadShipped("paper_fixed.yaml");
+  const SwarmSpec spec = LoadShippedScenario("paper_fixed.yaml");
   ExpectPaperCommon(spec);
   ExpectRing(spec);
   EXPECT_EQ(spec.link.kind, LinkModelSpec::Kind::kBernoulli);
@@ -97,7 +99,7 @@ TEST(ShippedScenarios, PaperFixed) {
 }
 
 TEST(ShippedScenarios, PaperFixedPrinted) {
-  const SwarmSpec spec = LoadShipped("paper_fixed_printed.yaml");
+  const SwarmSpec spec = LoadShippedScenario("paper_fixed_printed.yaml");
   ExpectPaperCommon(spec);
   ExpectRing(spec);
   EXPECT_DOUBLE_EQ(spec.link.p, 1.0);
@@ -106,7 +108,7 @@ TEST(ShippedScenarios, PaperFixedPrinted) {
 }
 
 TEST(ShippedScenarios, PaperSwitching) {
-  const SwarmSpec spec = LoadShipped("paper_switching.yaml");
+  const SwarmSpec spec = LoadShippedScenario("paper_switching.yaml");
   ExpectPaperCommon(spec);
   ExpectRing(spec);
   EXPECT_EQ(spec.link.kind, LinkModelSpec::Kind::kBernoulli);
@@ -116,7 +118,7 @@ TEST(ShippedScenarios, PaperSwitching) {
 }
 
 TEST(ShippedScenarios, PaperSwitchingTau2) {
-  const SwarmSpec spec = LoadShipped("paper_switching_tau2.yaml");
+  const SwarmSpec spec = LoadShippedScenario("paper_switching_tau2.yaml");
   ExpectPaperCommon(spec);
   ExpectRing(spec);
   EXPECT_DOUBLE_EQ(spec.link.p, 0.7);
@@ -127,7 +129,7 @@ TEST(ShippedScenarios, PaperSwitchingTau2) {
 }
 
 TEST(ShippedScenarios, PaperSwitchingTau3) {
-  const SwarmSpec spec = LoadShipped("paper_switching_tau3.yaml");
+  const SwarmSpec spec = LoadShippedScenario("paper_switching_tau3.yaml");
   ExpectPaperCommon(spec);
   ExpectRing(spec);
   EXPECT_DOUBLE_EQ(spec.link.p, 0.7);
@@ -137,7 +139,7 @@ TEST(ShippedScenarios, PaperSwitchingTau3) {
 }
 
 TEST(ShippedScenarios, PaperDeploymentCase1) {
-  const SwarmSpec spec = LoadShipped("paper_deployment_case1.yaml");
+  const SwarmSpec spec = LoadShippedScenario("paper_deployment_case1.yaml");
   ExpectPaperCommon(spec);
   EXPECT_TRUE(spec.edges.empty());  // each UAV flies alone
   ExpectUniformDelays(spec, 2);
@@ -163,7 +165,7 @@ TEST(ShippedScenarios, PaperDeploymentCase1) {
 }
 
 TEST(ShippedScenarios, PaperDeploymentCase2) {
-  const SwarmSpec spec = LoadShipped("paper_deployment_case2.yaml");
+  const SwarmSpec spec = LoadShippedScenario("paper_deployment_case2.yaml");
   ExpectPaperCommon(spec);
   ASSERT_EQ(spec.edges.size(), 2u);  // only (1,2) and (3,4)
   EXPECT_EQ(spec.edges[0].i, 0);
@@ -210,26 +212,14 @@ TEST(ShippedScenarios, BadSigmaDataFileIsRejected) {
 
 // ---- Bad input ---------------------------------------------------------------------------------
 
-constexpr char kSource[] = "scenario.yaml";
 constexpr char kHead[] = "num_agents: 4\nsigma: 0.2\n";  // lines 1-2
 constexpr char kRing[] = "edges: [[1, 2], [2, 3], [3, 4], [4, 1]]\n";
 
 // A minimal valid scenario followed by `extra` (which starts on line 4).
 std::string WithRing(const std::string& extra) { return std::string(kHead) + kRing + extra; }
 
-// Parses `text` and expects a ConfigError whose message matches `pattern` (ECMAScript regex).
-void ExpectError(const std::string& text, const std::string& pattern) {
-  try {
-    ParseSwarmSpec(text, kSource);
-    ADD_FAILURE() << "expected ConfigError matching /" << pattern << "/ for:\n" << text;
-  } catch (const ConfigError& e) {
-    EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern)))
-        << "message: " << e.what() << "\npattern: " << pattern;
-  }
-}
-
 TEST(ParseSwarmSpec, MinimalScenarioGetsDefaults) {
-  const SwarmSpec spec = ParseSwarmSpec(WithRing(""), kSource);
+  const SwarmSpec spec = ParseSwarmSpec(WithRing(""), kScenarioSource);
   const SwarmSpec defaults;
   EXPECT_EQ(spec.num_agents, 4);
   EXPECT_EQ(spec.link.kind, LinkModelSpec::Kind::kBernoulli);
@@ -263,7 +253,7 @@ initial:
 delay_compensated: true
 seed: 18446744073709551615
 )"),
-                                        kSource);
+                                        kScenarioSource);
   EXPECT_EQ(spec.link.kind, LinkModelSpec::Kind::kGilbertElliott);
   EXPECT_EQ(spec.link.p_good, 0.9);
   EXPECT_EQ(spec.link.bad_to_good, 0.2);
@@ -287,158 +277,174 @@ seed: 18446744073709551615
 }
 
 TEST(BadInput, UnknownTopLevelKey) {
-  ExpectError(WithRing("sigmaa: 0.3\n"),
-              R"(^scenario\.yaml:4:1: sigmaa: unknown key 'sigmaa' \(allowed: name, num_agents, )"
-              R"(sigma, .*\))");
+  ExpectScenarioError(
+      WithRing("sigmaa: 0.3\n"),
+      R"(^scenario\.yaml:4:1: sigmaa: unknown key 'sigmaa' \(allowed: name, num_agents, )"
+      R"(sigma, .*\))");
 }
 
 TEST(BadInput, UnknownNestedKey) {
-  ExpectError(
+  ExpectScenarioError(
       WithRing("delays:\n  t_m: 0.4\n  internal:\n    default: {kind: uniform, steps: 1}\n"),
       R"(^scenario\.yaml:7:30: delays\.internal\.default\.steps: unknown key 'steps' )"
       R"(for delay kind 'uniform'.*\(allowed: kind\))");
-  ExpectError(WithRing("gains: {k1: 0.1, k3: 0.2}\n"),
-              R"(^scenario\.yaml:4:18: gains\.k3: unknown key 'k3' \(allowed: k1, k2\))");
-  ExpectError(WithRing("formation: {kind: circle_consistent, spacing: 2}\n"),
-              R"(^scenario\.yaml:4:38: formation\.spacing: unknown key 'spacing' for formation )"
-              R"(kind 'circle_consistent' \(allowed: kind, radius, period_steps\))");
+  ExpectScenarioError(WithRing("gains: {k1: 0.1, k3: 0.2}\n"),
+                      R"(^scenario\.yaml:4:18: gains\.k3: unknown key 'k3' \(allowed: k1, k2\))");
+  ExpectScenarioError(
+      WithRing("formation: {kind: circle_consistent, spacing: 2}\n"),
+      R"(^scenario\.yaml:4:38: formation\.spacing: unknown key 'spacing' for formation )"
+      R"(kind 'circle_consistent' \(allowed: kind, radius, period_steps\))");
 }
 
 TEST(BadInput, DuplicateKey) {
-  ExpectError(WithRing("sigma: 0.3\n"), R"(^scenario\.yaml:4:1: sigma: duplicate key 'sigma')");
+  ExpectScenarioError(WithRing("sigma: 0.3\n"),
+                      R"(^scenario\.yaml:4:1: sigma: duplicate key 'sigma')");
 }
 
 TEST(BadInput, WrongTypeNumber) {
-  ExpectError("num_agents: 4\nsigma: \"abc\"\n" + std::string(kRing),
-              R"(^scenario\.yaml:2:8: sigma: expected a number, found the quoted string "abc")");
-  ExpectError("num_agents: 4\nsigma: abc\n" + std::string(kRing),
-              R"(^scenario\.yaml:2:8: sigma: expected a number, found 'abc')");
-  ExpectError("num_agents: 4\nsigma: [0.2]\n" + std::string(kRing),
-              R"(^scenario\.yaml:2:8: sigma: expected a number, found a sequence)");
-  ExpectError("num_agents: 4\nsigma: .inf\n" + std::string(kRing),
-              R"(^scenario\.yaml:2:8: sigma: expected a finite number, found '\.inf')");
-  ExpectError("num_agents: 4\nsigma:\n" + std::string(kRing),
-              R"(^scenario\.yaml:2:1: sigma: expected a number, found null)");
+  ExpectScenarioError(
+      "num_agents: 4\nsigma: \"abc\"\n" + std::string(kRing),
+      R"(^scenario\.yaml:2:8: sigma: expected a number, found the quoted string "abc")");
+  ExpectScenarioError("num_agents: 4\nsigma: abc\n" + std::string(kRing),
+                      R"(^scenario\.yaml:2:8: sigma: expected a number, found 'abc')");
+  ExpectScenarioError("num_agents: 4\nsigma: [0.2]\n" + std::string(kRing),
+                      R"(^scenario\.yaml:2:8: sigma: expected a number, found a sequence)");
+  ExpectScenarioError("num_agents: 4\nsigma: .inf\n" + std::string(kRing),
+                      R"(^scenario\.yaml:2:8: sigma: expected a finite number, found '\.inf')");
+  ExpectScenarioError("num_agents: 4\nsigma:\n" + std::string(kRing),
+                      R"(^scenario\.yaml:2:1: sigma: expected a number, found null)");
 }
 
 TEST(BadInput, WrongTypeSequence) {
-  ExpectError(std::string(kHead) + "edges: 5\n",
-              R"(^scenario\.yaml:3:8: edges: expected a sequence of edges \[i, j\], found '5')");
-  ExpectError(WithRing("delays: 0.4\n"),
-              R"(^scenario\.yaml:4:9: delays: expected a map, found '0\.4')");
+  ExpectScenarioError(
+      std::string(kHead) + "edges: 5\n",
+      R"(^scenario\.yaml:3:8: edges: expected a sequence of edges \[i, j\], found '5')");
+  ExpectScenarioError(WithRing("delays: 0.4\n"),
+                      R"(^scenario\.yaml:4:9: delays: expected a map, found '0\.4')");
 }
 
 TEST(BadInput, WrongTypeInteger) {
-  ExpectError("num_agents: 4.5\nsigma: 0.2\nedges: []\n",
-              R"(^scenario\.yaml:1:13: num_agents: expected an integer, found '4\.5')");
-  ExpectError(WithRing("seed: -1\n"),
-              R"(^scenario\.yaml:4:7: seed: expected a non-negative integer, found '-1')");
-  ExpectError(WithRing("delay_compensated: maybe\n"),
-              R"(^scenario\.yaml:4:20: delay_compensated: expected true or false, found 'maybe')");
+  ExpectScenarioError("num_agents: 4.5\nsigma: 0.2\nedges: []\n",
+                      R"(^scenario\.yaml:1:13: num_agents: expected an integer, found '4\.5')");
+  ExpectScenarioError(WithRing("seed: -1\n"),
+                      R"(^scenario\.yaml:4:7: seed: expected a non-negative integer, found '-1')");
+  ExpectScenarioError(
+      WithRing("delay_compensated: maybe\n"),
+      R"(^scenario\.yaml:4:20: delay_compensated: expected true or false, found 'maybe')");
 }
 
 TEST(BadInput, SigmaNotPositive) {
-  ExpectError("num_agents: 4\nsigma: 0\n" + std::string(kRing),
-              R"(^scenario\.yaml:2:8: sigma: must be > 0, got 0$)");
-  ExpectError("num_agents: 4\nsigma: -0.2\n" + std::string(kRing),
-              R"(^scenario\.yaml:2:8: sigma: must be > 0, got -0\.2$)");
+  ExpectScenarioError("num_agents: 4\nsigma: 0\n" + std::string(kRing),
+                      R"(^scenario\.yaml:2:8: sigma: must be > 0, got 0$)");
+  ExpectScenarioError("num_agents: 4\nsigma: -0.2\n" + std::string(kRing),
+                      R"(^scenario\.yaml:2:8: sigma: must be > 0, got -0\.2$)");
 }
 
 TEST(BadInput, BernoulliProbabilityOutOfRange) {
-  ExpectError(
+  ExpectScenarioError(
       WithRing("link_model: {kind: bernoulli, p: 1.5}\n"),
       R"(^scenario\.yaml:4:34: link_model\.p: a probability must be in \[0, 1\], got 1\.5)");
-  ExpectError(
+  ExpectScenarioError(
       WithRing("link_model: {p: -0.1}\n"),
       R"(^scenario\.yaml:4:17: link_model\.p: a probability must be in \[0, 1\], got -0\.1)");
 }
 
 TEST(BadInput, GilbertElliottProbabilityOutOfRange) {
   for (const std::string key : {"p_good", "p_bad", "good_to_bad", "bad_to_good"}) {
-    ExpectError(WithRing("link_model:\n  kind: gilbert_elliott\n  " + key + ": 1.01\n"),
-                "^scenario\\.yaml:6:[0-9]+: link_model\\." + key +
-                    R"(: a probability must be in \[0, 1\], got 1\.01)");
-    ExpectError(WithRing("link_model:\n  kind: gilbert_elliott\n  " + key + ": -1\n"),
-                "^scenario\\.yaml:6:[0-9]+: link_model\\." + key +
-                    R"(: a probability must be in \[0, 1\], got -1)");
+    ExpectScenarioError(WithRing("link_model:\n  kind: gilbert_elliott\n  " + key + ": 1.01\n"),
+                        "^scenario\\.yaml:6:[0-9]+: link_model\\." + key +
+                            R"(: a probability must be in \[0, 1\], got 1\.01)");
+    ExpectScenarioError(WithRing("link_model:\n  kind: gilbert_elliott\n  " + key + ": -1\n"),
+                        "^scenario\\.yaml:6:[0-9]+: link_model\\." + key +
+                            R"(: a probability must be in \[0, 1\], got -1)");
   }
 }
 
 TEST(BadInput, UnknownKind) {
-  ExpectError(WithRing("link_model: {kind: markov}\n"),
-              R"(^scenario\.yaml:4:20: link_model\.kind: unknown kind 'markov' \(allowed: )"
-              R"(bernoulli, gilbert_elliott\))");
-  ExpectError(WithRing("delays:\n  internal:\n    default: {steps: 1}\n"),
-              R"(^scenario\.yaml:6:14: delays\.internal\.default\.kind: required key 'kind' )"
-              R"(is missing)");
+  ExpectScenarioError(WithRing("link_model: {kind: markov}\n"),
+                      R"(^scenario\.yaml:4:20: link_model\.kind: unknown kind 'markov' \(allowed: )"
+                      R"(bernoulli, gilbert_elliott\))");
+  ExpectScenarioError(
+      WithRing("delays:\n  internal:\n    default: {steps: 1}\n"),
+      R"(^scenario\.yaml:6:14: delays\.internal\.default\.kind: required key 'kind' )"
+      R"(is missing)");
 }
 
 TEST(BadInput, EdgeToUnknownAgent) {
-  ExpectError(std::string(kHead) + "edges: [[1, 2], [1, 5]]\n",
-              R"(^scenario\.yaml:3:21: edges\[1\]\[1\]: agent 5 does not exist \(agent ids are )"
-              R"(1\.\.4\))");
-  ExpectError(std::string(kHead) + "edges: [[0, 1]]\n",
-              R"(^scenario\.yaml:3:10: edges\[0\]\[0\]: agent 0 does not exist)");
-  ExpectError(std::string(kHead) + "edges: [[1, 2, 3]]\n",
-              R"(^scenario\.yaml:3:9: edges\[0\]: an edge must be 2 agent ids \[i, j\], found 3)");
+  ExpectScenarioError(
+      std::string(kHead) + "edges: [[1, 2], [1, 5]]\n",
+      R"(^scenario\.yaml:3:21: edges\[1\]\[1\]: agent 5 does not exist \(agent ids are )"
+      R"(1\.\.4\))");
+  ExpectScenarioError(std::string(kHead) + "edges: [[0, 1]]\n",
+                      R"(^scenario\.yaml:3:10: edges\[0\]\[0\]: agent 0 does not exist)");
+  ExpectScenarioError(
+      std::string(kHead) + "edges: [[1, 2, 3]]\n",
+      R"(^scenario\.yaml:3:9: edges\[0\]: an edge must be 2 agent ids \[i, j\], found 3)");
 }
 
 TEST(BadInput, SelfLoopEdge) {
-  ExpectError(std::string(kHead) + "edges: [[1, 2], [3, 3]]\n",
-              R"(^scenario\.yaml:3:17: edges\[1\]: self-loop)");
+  ExpectScenarioError(std::string(kHead) + "edges: [[1, 2], [3, 3]]\n",
+                      R"(^scenario\.yaml:3:17: edges\[1\]: self-loop)");
 }
 
 TEST(BadInput, DuplicateEdge) {
-  ExpectError(std::string(kHead) + "edges:\n  - [1, 2]\n  - [2, 3]\n  - [2, 1]\n",
-              R"(^scenario\.yaml:6:5: edges\[2\]: duplicate edge between agents 2 and 1 )"
-              R"(\(edges are undirected\))");
+  ExpectScenarioError(std::string(kHead) + "edges:\n  - [1, 2]\n  - [2, 3]\n  - [2, 1]\n",
+                      R"(^scenario\.yaml:6:5: edges\[2\]: duplicate edge between agents 2 and 1 )"
+                      R"(\(edges are undirected\))");
 }
 
 TEST(BadInput, NegativeFixedDelay) {
-  ExpectError(WithRing("delays:\n  t_m: 0.4\n  channel:\n    default: {kind: fixed, steps: -1}\n"),
-              R"(^scenario\.yaml:7:35: delays\.channel\.default\.steps: must be >= 0, got -1)");
+  ExpectScenarioError(
+      WithRing("delays:\n  t_m: 0.4\n  channel:\n    default: {kind: fixed, steps: -1}\n"),
+      R"(^scenario\.yaml:7:35: delays\.channel\.default\.steps: must be >= 0, got -1)");
 }
 
 TEST(BadInput, NegativeDelayBound) {
-  ExpectError(WithRing("delays:\n  t_m: -0.1\n"),
-              R"(^scenario\.yaml:5:8: delays\.t_m: must be >= 0, got -0\.1)");
+  ExpectScenarioError(WithRing("delays:\n  t_m: -0.1\n"),
+                      R"(^scenario\.yaml:5:8: delays\.t_m: must be >= 0, got -0\.1)");
 }
 
 TEST(BadInput, FixedDelayAboveTauM) {
-  ExpectError(WithRing("delays:\n  t_m: 0.4\n  internal:\n    default: {kind: fixed, steps: 3}\n"),
-              R"(^scenario\.yaml:7:35: delays\.internal\.default\.steps: fixed delay of 3 steps )"
-              R"(exceeds tau_m = 2)");
-  ExpectError(WithRing("delays:\n  internal:\n    per_agent: {3: {kind: fixed, steps: 1}}\n"),
-              R"(^scenario\.yaml:6:41: delays\.internal\.per_agent\.3\.steps: fixed delay of 1 )"
-              R"(steps exceeds tau_m = 0)");
+  ExpectScenarioError(
+      WithRing("delays:\n  t_m: 0.4\n  internal:\n    default: {kind: fixed, steps: 3}\n"),
+      R"(^scenario\.yaml:7:35: delays\.internal\.default\.steps: fixed delay of 3 steps )"
+      R"(exceeds tau_m = 2)");
+  ExpectScenarioError(
+      WithRing("delays:\n  internal:\n    per_agent: {3: {kind: fixed, steps: 1}}\n"),
+      R"(^scenario\.yaml:6:41: delays\.internal\.per_agent\.3\.steps: fixed delay of 1 )"
+      R"(steps exceeds tau_m = 0)");
 }
 
 TEST(BadInput, ChannelOverrideNotInBaseGraph) {
-  ExpectError(
+  ExpectScenarioError(
       WithRing("delays:\n  t_m: 0.4\n  channel:\n    per_link:\n      - {from: 1, to: 3, kind: "
                "uniform}\n"),
       R"(^scenario\.yaml:8:9: delays\.channel\.per_link\[0\]: channel 1 -> 3 is not a link of )"
       R"(the base graph)");
-  ExpectError(WithRing("delays:\n  internal:\n    per_agent: {7: {kind: uniform}}\n"),
-              R"(^scenario\.yaml:6:17: delays\.internal\.per_agent\.7: agent 7 does not exist)");
+  ExpectScenarioError(
+      WithRing("delays:\n  internal:\n    per_agent: {7: {kind: uniform}}\n"),
+      R"(^scenario\.yaml:6:17: delays\.internal\.per_agent\.7: agent 7 does not exist)");
 }
 
 TEST(BadInput, FormationOffsetsCount) {
-  ExpectError(
+  ExpectScenarioError(
       WithRing("formation:\n  kind: offsets\n  offsets: [[0, 0, 0], [1, 0, 0], [2, 0, 0]]\n"),
       R"(^scenario\.yaml:6:12: formation\.offsets: expected 4 entries \(one per agent, )"
       R"(num_agents = 4\), found 3)");
-  ExpectError(WithRing("formation: {kind: offsets}\n"),
-              R"(^scenario\.yaml:4:12: formation\.offsets: required key 'offsets' is missing)");
+  ExpectScenarioError(
+      WithRing("formation: {kind: offsets}\n"),
+      R"(^scenario\.yaml:4:12: formation\.offsets: required key 'offsets' is missing)");
 }
 
 TEST(BadInput, FormationOffsetWithTwoNumbers) {
-  ExpectError(WithRing("formation:\n  kind: offsets\n  offsets:\n    - [0, 0, 0]\n    - [0, 0, 0]\n"
-                       "    - [1, 2]\n    - [0, 0, 0]\n"),
-              R"(^scenario\.yaml:9:7: formation\.offsets\[2\]: expected 3 numbers \[x, y, z\], )"
-              R"(found 2)");
-  ExpectError(WithRing("formation: {kind: line, direction: [0, 0, 0]}\n"),
-              R"(^scenario\.yaml:4:36: formation\.direction: the line direction must be non-zero)");
+  ExpectScenarioError(
+      WithRing("formation:\n  kind: offsets\n  offsets:\n    - [0, 0, 0]\n    - [0, 0, 0]\n"
+               "    - [1, 2]\n    - [0, 0, 0]\n"),
+      R"(^scenario\.yaml:9:7: formation\.offsets\[2\]: expected 3 numbers \[x, y, z\], )"
+      R"(found 2)");
+  ExpectScenarioError(
+      WithRing("formation: {kind: line, direction: [0, 0, 0]}\n"),
+      R"(^scenario\.yaml:4:36: formation\.direction: the line direction must be non-zero)");
 }
 
 constexpr char kDeployment[] =
@@ -448,38 +454,42 @@ constexpr char kDeployment[] =
     "  - {start: [0, 0, 0], target: [25, -8.66, 0], velocity: [0.5, -0.1732, 0]}\n";
 
 TEST(BadInput, DeploymentCount) {
-  ExpectError(WithRing(kDeployment),
-              R"(^scenario\.yaml:5:3: deployment: expected 4 entries \(one per agent, )"
-              R"(num_agents = 4\), found 3)");
+  ExpectScenarioError(WithRing(kDeployment),
+                      R"(^scenario\.yaml:5:3: deployment: expected 4 entries \(one per agent, )"
+                      R"(num_agents = 4\), found 3)");
 }
 
 TEST(BadInput, DeploymentVelocityNotTowardTarget) {
   const std::string head = WithRing(kDeployment);
   // Perpendicular to target - start.
-  ExpectError(head + "  - {start: [0, 0, 0], target: [0, 5, 0], velocity: [0.1, 0, 0]}\n",
-              R"(^scenario\.yaml:8:53: deployment\[3\]\.velocity: the velocity must point from )"
-              R"(start towards target)");
+  ExpectScenarioError(
+      head + "  - {start: [0, 0, 0], target: [0, 5, 0], velocity: [0.1, 0, 0]}\n",
+      R"(^scenario\.yaml:8:53: deployment\[3\]\.velocity: the velocity must point from )"
+      R"(start towards target)");
   // Parallel but pointing away.
-  ExpectError(head + "  - {start: [1, 1, 0], target: [0, 0, 0], velocity: [0.1, 0.1, 0]}\n",
-              R"(deployment\[3\]\.velocity: the velocity must point from start towards target)");
+  ExpectScenarioError(
+      head + "  - {start: [1, 1, 0], target: [0, 0, 0], velocity: [0.1, 0.1, 0]}\n",
+      R"(deployment\[3\]\.velocity: the velocity must point from start towards target)");
   // Zero velocity with target != start, and vice versa.
-  ExpectError(head + "  - {start: [0, 0, 0], target: [1, 0, 0], velocity: [0, 0, 0]}\n",
-              R"(deployment\[3\]\.velocity: a zero velocity never reaches the target)");
-  ExpectError(head + "  - {start: [2, 0, 0], target: [2, 0, 0], velocity: [1, 0, 0]}\n",
-              R"(deployment\[3\]\.velocity: target == start, so the velocity must be zero)");
+  ExpectScenarioError(head + "  - {start: [0, 0, 0], target: [1, 0, 0], velocity: [0, 0, 0]}\n",
+                      R"(deployment\[3\]\.velocity: a zero velocity never reaches the target)");
+  ExpectScenarioError(
+      head + "  - {start: [2, 0, 0], target: [2, 0, 0], velocity: [1, 0, 0]}\n",
+      R"(deployment\[3\]\.velocity: target == start, so the velocity must be zero)");
   // Within the 1e-3 relative tolerance is accepted (0.1732 vs 8.66 / 50 = 0.1732 exactly, and
   // 0.17321 is 3e-5 off).
   EXPECT_NO_THROW(ParseSwarmSpec(
       head + "  - {start: [0, 0, 0], target: [25, 8.66, 0], velocity: [0.5, 0.17321, 0]}\n",
-      kSource));
+      kScenarioSource));
 }
 
 TEST(BadInput, MissingRequiredKey) {
-  ExpectError("sigma: 0.2\n" + std::string(kRing),
-              R"(^scenario\.yaml:1:1: num_agents: required key 'num_agents' is missing$)");
-  ExpectError(kHead,
-              R"(^scenario\.yaml:1:1: edges: required key 'edges' \(or 'topology'\) is missing$)");
-  ExpectError("", R"(^scenario\.yaml: the document must be a map of scenario keys, found null$)");
+  ExpectScenarioError("sigma: 0.2\n" + std::string(kRing),
+                      R"(^scenario\.yaml:1:1: num_agents: required key 'num_agents' is missing$)");
+  ExpectScenarioError(
+      kHead, R"(^scenario\.yaml:1:1: edges: required key 'edges' \(or 'topology'\) is missing$)");
+  ExpectScenarioError(
+      "", R"(^scenario\.yaml: the document must be a map of scenario keys, found null$)");
 }
 
 // ---- Topology generators (topology: instead of edges:) ---------------------------------------
@@ -501,24 +511,27 @@ std::vector<int> Degrees(const SwarmSpec& spec) {
 TEST(TopologyInScenario, RingIsThePaperRing) {
   // Given the paper's 4 agents with `topology: {kind: ring}`, then the edges are those that
   // paper_fixed.yaml lists, in its order.
-  ExpectRing(ParseSwarmSpec(WithTopology(4, "{kind: ring}"), kSource));
-  EXPECT_EQ(ParseSwarmSpec(WithTopology(4096, "{kind: ring}"), kSource).edges.size(), 4096u);
+  ExpectRing(ParseSwarmSpec(WithTopology(4, "{kind: ring}"), kScenarioSource));
+  EXPECT_EQ(ParseSwarmSpec(WithTopology(4096, "{kind: ring}"), kScenarioSource).edges.size(),
+            4096u);
 }
 
 TEST(TopologyInScenario, EachKindParses) {
-  EXPECT_EQ(ParseSwarmSpec(WithTopology(6, "{kind: complete}"), kSource).edges.size(), 15u);
+  EXPECT_EQ(ParseSwarmSpec(WithTopology(6, "{kind: complete}"), kScenarioSource).edges.size(), 15u);
   // 3 x 4: 3 rows of 3 edges + 2 x 4 vertical = 17; wrapped, every row and column is a ring: 24.
-  EXPECT_EQ(
-      ParseSwarmSpec(WithTopology(12, "{kind: grid, rows: 3, cols: 4}"), kSource).edges.size(),
-      17u);
-  EXPECT_EQ(ParseSwarmSpec(WithTopology(12, "{kind: grid, rows: 3, cols: 4, wrap: false}"), kSource)
+  EXPECT_EQ(ParseSwarmSpec(WithTopology(12, "{kind: grid, rows: 3, cols: 4}"), kScenarioSource)
                 .edges.size(),
             17u);
-  EXPECT_EQ(ParseSwarmSpec(WithTopology(12, "{kind: grid, rows: 3, cols: 4, wrap: true}"), kSource)
+  EXPECT_EQ(ParseSwarmSpec(WithTopology(12, "{kind: grid, rows: 3, cols: 4, wrap: false}"),
+                           kScenarioSource)
+                .edges.size(),
+            17u);
+  EXPECT_EQ(ParseSwarmSpec(WithTopology(12, "{kind: grid, rows: 3, cols: 4, wrap: true}"),
+                           kScenarioSource)
                 .edges.size(),
             24u);
   const SwarmSpec regular =
-      ParseSwarmSpec(WithTopology(256, "{kind: random_regular, degree: 6}"), kSource);
+      ParseSwarmSpec(WithTopology(256, "{kind: random_regular, degree: 6}"), kScenarioSource);
   EXPECT_EQ(regular.edges.size(), 768u);
   for (int d : Degrees(regular)) EXPECT_EQ(d, 6);
 }
@@ -526,7 +539,7 @@ TEST(TopologyInScenario, EachKindParses) {
 TEST(TopologyInScenario, RandomRegularSeed) {
   const auto edges_of = [](const std::string& topology) {
     std::vector<std::pair<int, int>> out;
-    for (const core::Edge& e : ParseSwarmSpec(WithTopology(64, topology), kSource).edges) {
+    for (const core::Edge& e : ParseSwarmSpec(WithTopology(64, topology), kScenarioSource).edges) {
       out.emplace_back(e.i, e.j);
     }
     return out;
@@ -542,20 +555,21 @@ TEST(TopologyInScenario, ChannelOverridesSeeTheGeneratedEdges) {
   const std::string delays = "delays:\n  t_m: 0.4\n  channel:\n    per_link:\n      - ";
   const SwarmSpec spec = ParseSwarmSpec(
       WithTopology(4, "{kind: ring}") + delays + "{from: 1, to: 4, kind: fixed, steps: 1}\n",
-      kSource);
+      kScenarioSource);
   ASSERT_EQ(spec.delays.channel_per_link.size(), 1u);
   EXPECT_EQ(spec.delays.channel_per_link[0].to, 3);
-  ExpectError(WithTopology(4, "{kind: ring}") + delays + "{from: 1, to: 3, kind: uniform}\n",
-              R"(^scenario\.yaml:8:9: delays\.channel\.per_link\[0\]: channel 1 -> 3 is not a )"
-              R"(link of the base graph)");
+  ExpectScenarioError(
+      WithTopology(4, "{kind: ring}") + delays + "{from: 1, to: 3, kind: uniform}\n",
+      R"(^scenario\.yaml:8:9: delays\.channel\.per_link\[0\]: channel 1 -> 3 is not a )"
+      R"(link of the base graph)");
 }
 
 TEST(TopologyInScenario, ShippedScaleScenarios) {
-  const SwarmSpec ring = LoadShipped("scale_ring_4096.yaml");
+  const SwarmSpec ring = LoadShippedScenario("scale_ring_4096.yaml");
   EXPECT_EQ(ring.num_agents, 4096);
   EXPECT_EQ(ring.edges.size(), 4096u);
   for (int d : Degrees(ring)) EXPECT_EQ(d, 2);
-  const SwarmSpec regular = LoadShipped("scale_random_regular_256.yaml");
+  const SwarmSpec regular = LoadShippedScenario("scale_random_regular_256.yaml");
   EXPECT_EQ(regular.num_agents, 256);
   EXPECT_EQ(regular.edges.size(), 768u);
   for (int d : Degrees(regular)) EXPECT_EQ(d, 6);
@@ -563,9 +577,9 @@ TEST(TopologyInScenario, ShippedScaleScenarios) {
 
 TEST(TopologyInScenario, ShippedAnalyzeBenchmarkRings) {
   // config/scale_ring_{64,256}.yaml: paper_switching.yaml on a longer ring.
-  const SwarmSpec paper = LoadShipped("paper_switching.yaml");
+  const SwarmSpec paper = LoadShippedScenario("paper_switching.yaml");
   for (const int n : {64, 256}) {
-    const SwarmSpec ring = LoadShipped("scale_ring_" + std::to_string(n) + ".yaml");
+    const SwarmSpec ring = LoadShippedScenario("scale_ring_" + std::to_string(n) + ".yaml");
     EXPECT_EQ(ring.num_agents, n);
     ASSERT_EQ(ring.edges.size(), static_cast<std::size_t>(n));
     for (int d : Degrees(ring)) EXPECT_EQ(d, 2);
@@ -578,68 +592,78 @@ TEST(TopologyInScenario, ShippedAnalyzeBenchmarkRings) {
 }
 
 TEST(TopologyInScenario, EdgesAndTopologyBothRefused) {
-  ExpectError(WithRing("topology: {kind: ring}\n"),
-              R"(^scenario\.yaml:4:11: topology: give either 'edges' or 'topology', not both$)");
+  ExpectScenarioError(
+      WithRing("topology: {kind: ring}\n"),
+      R"(^scenario\.yaml:4:11: topology: give either 'edges' or 'topology', not both$)");
 }
 
 TEST(TopologyInScenario, BadKindOrKeysRefused) {
-  ExpectError(WithTopology(4, "5"), R"(^scenario\.yaml:3:11: topology: expected a map, found '5')");
-  ExpectError(WithTopology(4, "{kind: star}"),
-              R"(^scenario\.yaml:3:18: topology\.kind: unknown kind 'star' \(allowed: ring, )"
-              R"(complete, grid, random_regular\))");
-  ExpectError(WithTopology(4, "{degree: 3}"),
-              R"(^scenario\.yaml:3:11: topology\.kind: required key 'kind' is missing$)");
-  ExpectError(WithTopology(4, "{kind: ring, degree: 3}"),
-              R"(^scenario\.yaml:3:24: topology\.degree: unknown key 'degree' for topology kind )"
-              R"('ring' \(allowed: kind\))");
-  ExpectError(
+  ExpectScenarioError(WithTopology(4, "5"),
+                      R"(^scenario\.yaml:3:11: topology: expected a map, found '5')");
+  ExpectScenarioError(
+      WithTopology(4, "{kind: star}"),
+      R"(^scenario\.yaml:3:18: topology\.kind: unknown kind 'star' \(allowed: ring, )"
+      R"(complete, grid, random_regular\))");
+  ExpectScenarioError(WithTopology(4, "{degree: 3}"),
+                      R"(^scenario\.yaml:3:11: topology\.kind: required key 'kind' is missing$)");
+  ExpectScenarioError(
+      WithTopology(4, "{kind: ring, degree: 3}"),
+      R"(^scenario\.yaml:3:24: topology\.degree: unknown key 'degree' for topology kind )"
+      R"('ring' \(allowed: kind\))");
+  ExpectScenarioError(
       WithTopology(4, "{kind: grid, rows: 2, cols: 2, seed: 1}"),
       R"(^scenario\.yaml:3:42: topology\.seed: unknown key 'seed' for topology kind 'grid' )"
       R"(\(allowed: kind, rows, cols, wrap\))");
 }
 
 TEST(TopologyInScenario, BadGridRefused) {
-  ExpectError(WithTopology(4, "{kind: grid, cols: 2}"),
-              R"(^scenario\.yaml:3:11: topology\.rows: required key 'rows' is missing$)");
-  ExpectError(WithTopology(4, "{kind: grid, rows: 0, cols: 2}"),
-              R"(^scenario\.yaml:3:30: topology\.rows: must be >= 1, got 0$)");
-  ExpectError(WithTopology(4, "{kind: grid, rows: 2, cols: 2.5}"),
-              R"(^scenario\.yaml:3:39: topology\.cols: expected an integer, found '2\.5'$)");
-  ExpectError(WithTopology(4, "{kind: grid, rows: 2, cols: 2, wrap: maybe}"),
-              R"(^scenario\.yaml:3:48: topology\.wrap: expected true or false, found 'maybe'$)");
-  ExpectError(WithTopology(10, "{kind: grid, rows: 3, cols: 3}"),
-              R"(^scenario\.yaml:3:11: topology: grid: rows x cols = 3 x 3 = 9, but )"
-              R"(num_agents = 10$)");
+  ExpectScenarioError(WithTopology(4, "{kind: grid, cols: 2}"),
+                      R"(^scenario\.yaml:3:11: topology\.rows: required key 'rows' is missing$)");
+  ExpectScenarioError(WithTopology(4, "{kind: grid, rows: 0, cols: 2}"),
+                      R"(^scenario\.yaml:3:30: topology\.rows: must be >= 1, got 0$)");
+  ExpectScenarioError(
+      WithTopology(4, "{kind: grid, rows: 2, cols: 2.5}"),
+      R"(^scenario\.yaml:3:39: topology\.cols: expected an integer, found '2\.5'$)");
+  ExpectScenarioError(
+      WithTopology(4, "{kind: grid, rows: 2, cols: 2, wrap: maybe}"),
+      R"(^scenario\.yaml:3:48: topology\.wrap: expected true or false, found 'maybe'$)");
+  ExpectScenarioError(WithTopology(10, "{kind: grid, rows: 3, cols: 3}"),
+                      R"(^scenario\.yaml:3:11: topology: grid: rows x cols = 3 x 3 = 9, but )"
+                      R"(num_agents = 10$)");
 }
 
 TEST(TopologyInScenario, BadRandomRegularRefused) {
-  ExpectError(WithTopology(64, "{kind: random_regular}"),
-              R"(^scenario\.yaml:3:11: topology\.degree: required key 'degree' is missing$)");
-  ExpectError(WithTopology(64, "{kind: random_regular, degree: 0}"),
-              R"(^scenario\.yaml:3:42: topology\.degree: must be >= 1, got 0$)");
-  ExpectError(WithTopology(64, "{kind: random_regular, degree: 17}"),
-              R"(^scenario\.yaml:3:42: topology\.degree: must be <= 16, got 17$)");
-  ExpectError(WithTopology(64, "{kind: random_regular, degree: 6, seed: -3}"),
-              R"(^scenario\.yaml:3:51: topology\.seed: expected a non-negative integer, )"
-              R"(found '-3'$)");
-  ExpectError(WithTopology(65, "{kind: random_regular, degree: 6}"),
-              R"(^scenario\.yaml:3:11: topology: random_regular: num_agents must be even \(a )"
-              R"(union of perfect matchings\), got 65$)");
-  ExpectError(WithTopology(18, "{kind: random_regular, degree: 16}"),
-              R"(^scenario\.yaml:3:11: topology: random_regular: no perfect matching without a )"
-              R"(repeated edge in 100000 shuffles)");
+  ExpectScenarioError(
+      WithTopology(64, "{kind: random_regular}"),
+      R"(^scenario\.yaml:3:11: topology\.degree: required key 'degree' is missing$)");
+  ExpectScenarioError(WithTopology(64, "{kind: random_regular, degree: 0}"),
+                      R"(^scenario\.yaml:3:42: topology\.degree: must be >= 1, got 0$)");
+  ExpectScenarioError(WithTopology(64, "{kind: random_regular, degree: 17}"),
+                      R"(^scenario\.yaml:3:42: topology\.degree: must be <= 16, got 17$)");
+  ExpectScenarioError(WithTopology(64, "{kind: random_regular, degree: 6, seed: -3}"),
+                      R"(^scenario\.yaml:3:51: topology\.seed: expected a non-negative integer, )"
+                      R"(found '-3'$)");
+  ExpectScenarioError(
+      WithTopology(65, "{kind: random_regular, degree: 6}"),
+      R"(^scenario\.yaml:3:11: topology: random_regular: num_agents must be even \(a )"
+      R"(union of perfect matchings\), got 65$)");
+  ExpectScenarioError(
+      WithTopology(18, "{kind: random_regular, degree: 16}"),
+      R"(^scenario\.yaml:3:11: topology: random_regular: no perfect matching without a )"
+      R"(repeated edge in 100000 shuffles)");
   // The complete generator's own cap (8192) equals the loader's num_agents limit, which comes
   // first.
-  ExpectError(WithTopology(10000, "{kind: complete}"),
-              R"(^scenario\.yaml:1:13: num_agents: must be <= 8192, got 10000 \(the largest )"
-              R"(swarm skein supports\)$)");
+  ExpectScenarioError(
+      WithTopology(10000, "{kind: complete}"),
+      R"(^scenario\.yaml:1:13: num_agents: must be <= 8192, got 10000 \(the largest )"
+      R"(swarm skein supports\)$)");
 }
 
 TEST(BadInput, YamlSyntaxError) {
-  ExpectError(WithRing("formation:\n  kind: offsets\n  offsets: [[0, 0, 0], [1, 0, 0]\n"),
-              R"(^scenario\.yaml:7:1: YAML syntax error: end of sequence flow not found$)");
-  ExpectError("num_agents: 4\nsigma: 0.2\n  edges: []\n",
-              R"(^scenario\.yaml:3:[0-9]+: YAML syntax error: .+)");
+  ExpectScenarioError(WithRing("formation:\n  kind: offsets\n  offsets: [[0, 0, 0], [1, 0, 0]\n"),
+                      R"(^scenario\.yaml:7:1: YAML syntax error: end of sequence flow not found$)");
+  ExpectScenarioError("num_agents: 4\nsigma: 0.2\n  edges: []\n",
+                      R"(^scenario\.yaml:3:[0-9]+: YAML syntax error: .+)");
 }
 
 TEST(BadInput, MissingFile) {

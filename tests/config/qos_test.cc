@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "config_test_util.h"
 #include "skein/config/load.h"
 
 namespace skein::config {
@@ -20,10 +21,10 @@ namespace {
 using R = TopicQos::Reliability;
 using D = TopicQos::Durability;
 
-const std::string kConfigDir = SKEIN_CONFIG_DIR;
-constexpr char kSource[] = "qos.yaml";
+using testing::kConfigDir;
+constexpr char kQosSource[] = "qos.yaml";
 
-DdsSettings LoadShipped(const std::string& file) {
+DdsSettings LoadShippedQos(const std::string& file) {
   return LoadDdsSettings(kConfigDir + "/" + file);
 }
 
@@ -87,8 +88,8 @@ ConfigError LoadError(const std::string& path) {
 }
 
 // Parses `text` and expects a ConfigError whose message matches `pattern` (ECMAScript regex).
-void ExpectError(const std::string& text, const std::string& pattern) {
-  const std::optional<ConfigError> e = ErrorOf([&] { ParseDdsSettings(text, kSource); });
+void ExpectQosError(const std::string& text, const std::string& pattern) {
+  const std::optional<ConfigError> e = ErrorOf([&] { ParseDdsSettings(text, kQosSource); });
   ASSERT_TRUE(e.has_value()) << "expected ConfigError matching /" << pattern << "/ for:\n" << text;
   EXPECT_TRUE(std::regex_search(e->what(), std::regex(pattern)))
       << "message: " << e->what() << "\npattern: " << pattern;
@@ -118,7 +119,7 @@ class QosFiles : public ::testing::Test {
 // ---- Shipped files -----------------------------------------------------------------------------
 
 TEST(ShippedQos, DefaultFile) {
-  const DdsSettings s = LoadShipped("qos.yaml");
+  const DdsSettings s = LoadShippedQos("qos.yaml");
   ExpectNetwork(s, 42, DdsSettings::Transport::kShm, DdsSettings::Discovery::kSimple);
   EXPECT_DOUBLE_EQ(s.lease_duration_s, 3.0);
   EXPECT_DOUBLE_EQ(s.deadline_factor, 3.0);
@@ -134,30 +135,30 @@ TEST(ShippedQos, DefaultFile) {
 
 TEST(ShippedQos, DefaultFileWritesOutTheStructDefaults) {
   const DdsSettings expected;
-  const DdsSettings s = LoadShipped("qos.yaml");
+  const DdsSettings s = LoadShippedQos("qos.yaml");
   ExpectNetwork(s, 42, expected.transport, expected.discovery, expected.server_address,
                 expected.server_port, expected.server_id);
   ExpectSameQos(s, expected);
 }
 
 TEST(ShippedQos, UdpFile) {
-  const DdsSettings s = LoadShipped("qos_udp.yaml");
+  const DdsSettings s = LoadShippedQos("qos_udp.yaml");
   ExpectNetwork(s, 42, DdsSettings::Transport::kUdp, DdsSettings::Discovery::kSimple);
-  ExpectSameQos(s, LoadShipped("qos.yaml"));
+  ExpectSameQos(s, LoadShippedQos("qos.yaml"));
 }
 
 TEST(ShippedQos, DiscoveryServerFile) {
-  const DdsSettings s = LoadShipped("qos_discovery_server.yaml");
+  const DdsSettings s = LoadShippedQos("qos_discovery_server.yaml");
   ExpectNetwork(s, 42, DdsSettings::Transport::kUdp, DdsSettings::Discovery::kServer, "127.0.0.1",
                 11811, 0);
-  ExpectSameQos(s, LoadShipped("qos.yaml"));
+  ExpectSameQos(s, LoadShippedQos("qos.yaml"));
 }
 
 // DDS Security is on in every shipped file, with the PKI in its default place (so $SKEIN_PKI_DIR
 // can move it).
 TEST(ShippedQos, EveryFileIsSecured) {
   for (const char* file : {"qos.yaml", "qos_udp.yaml", "qos_discovery_server.yaml"}) {
-    const DdsSettings s = LoadShipped(file);
+    const DdsSettings s = LoadShippedQos(file);
     EXPECT_TRUE(s.security.enabled) << file;
     EXPECT_EQ(s.security.pki_dir, "") << file;
   }
@@ -167,11 +168,11 @@ TEST(ShippedQos, EveryFileIsSecured) {
 // ---- Good input --------------------------------------------------------------------------------
 
 TEST(ParseDdsSettings, SecurityOnOffAndMap) {
-  EXPECT_FALSE(ParseDdsSettings("security: off\n", kSource).security.enabled);
-  EXPECT_FALSE(ParseDdsSettings("security: false\n", kSource).security.enabled);
-  EXPECT_TRUE(ParseDdsSettings("security: on\n", kSource).security.enabled);
-  EXPECT_FALSE(ParseDdsSettings("security: {enabled: false}\n", kSource).security.enabled);
-  const DdsSettings s = ParseDdsSettings("security: {pki_dir: /opt/pki}\n", kSource);
+  EXPECT_FALSE(ParseDdsSettings("security: off\n", kQosSource).security.enabled);
+  EXPECT_FALSE(ParseDdsSettings("security: false\n", kQosSource).security.enabled);
+  EXPECT_TRUE(ParseDdsSettings("security: on\n", kQosSource).security.enabled);
+  EXPECT_FALSE(ParseDdsSettings("security: {enabled: false}\n", kQosSource).security.enabled);
+  const DdsSettings s = ParseDdsSettings("security: {pki_dir: /opt/pki}\n", kQosSource);
   EXPECT_TRUE(s.security.enabled);
   EXPECT_EQ(s.security.pki_dir, "/opt/pki");
   EXPECT_EQ(s.security.identity, "");  // not a YAML key
@@ -217,7 +218,7 @@ TEST_F(QosFiles, PkiDirIsResolvedNextToTheQosFileAndMustNotBeAFile) {
 TEST(ParseDdsSettings, EmptyDocumentGivesDefaults) {
   const DdsSettings defaults;
   for (const std::string text : {"", "# only a comment\n", "{}\n"}) {
-    const DdsSettings s = ParseDdsSettings(text, kSource);
+    const DdsSettings s = ParseDdsSettings(text, kQosSource);
     EXPECT_EQ(s.domain_id, defaults.domain_id) << text;
     EXPECT_EQ(s.transport, defaults.transport) << text;
     EXPECT_EQ(s.server_address, defaults.server_address) << text;
@@ -238,7 +239,7 @@ topics:
   clock: {durability: transient_local}
   mission: {history: keep_all}
 )",
-                                         kSource);
+                                         kQosSource);
   EXPECT_EQ(s.domain_id, 230);
   EXPECT_EQ(s.transport, DdsSettings::Transport::kBoth);
   EXPECT_EQ(s.discovery, DdsSettings::Discovery::kServer);
@@ -261,7 +262,7 @@ topics:
 TEST(ParseDdsSettings, XmlTransportAndExplicitMission) {
   const DdsSettings s = ParseDdsSettings(
       "transport: xml\ntopics:\n  mission: {reliability: reliable, durability: transient_local}\n",
-      kSource);
+      kQosSource);
   EXPECT_EQ(s.transport, DdsSettings::Transport::kXml);
   ExpectTopic(s.mission, R::kReliable, D::kTransientLocal, 1, "mission");
 }
@@ -278,137 +279,144 @@ TEST_F(QosFiles, ProfilesFileIsResolvedNextToTheQosFile) {
 // ---- Bad input ---------------------------------------------------------------------------------
 
 TEST(BadQos, UnknownKey) {
-  ExpectError("domain_id: 1\ndomian: 2\n",
-              R"(^qos\.yaml:2:1: domian: unknown key 'domian' \(allowed: domain_id, transport, )"
-              R"(discovery, .*topics\)$)");
-  ExpectError("discovery: {mode: simple, address: 1.2.3.4}\n",
-              R"(^qos\.yaml:1:27: discovery\.address: unknown key 'address' \(allowed: mode, )"
-              R"(server, port, server_id\)$)");
-  ExpectError("topics:\n  state: {depth: 3}\n",
-              R"(^qos\.yaml:2:11: topics\.state\.depth: unknown key 'depth' \(allowed: )"
-              R"(reliability, durability, history\)$)");
-  ExpectError("topics:\n  status: {}\n",
-              R"(^qos\.yaml:2:3: topics\.status: unknown key 'status' \(allowed: state, )"
-              R"(link_sample, link_status, mission, clock, netem_config\)$)");
+  ExpectQosError("domain_id: 1\ndomian: 2\n",
+                 R"(^qos\.yaml:2:1: domian: unknown key 'domian' \(allowed: domain_id, transport, )"
+                 R"(discovery, .*topics\)$)");
+  ExpectQosError("discovery: {mode: simple, address: 1.2.3.4}\n",
+                 R"(^qos\.yaml:1:27: discovery\.address: unknown key 'address' \(allowed: mode, )"
+                 R"(server, port, server_id\)$)");
+  ExpectQosError("topics:\n  state: {depth: 3}\n",
+                 R"(^qos\.yaml:2:11: topics\.state\.depth: unknown key 'depth' \(allowed: )"
+                 R"(reliability, durability, history\)$)");
+  ExpectQosError("topics:\n  status: {}\n",
+                 R"(^qos\.yaml:2:3: topics\.status: unknown key 'status' \(allowed: state, )"
+                 R"(link_sample, link_status, mission, clock, netem_config\)$)");
 }
 
 TEST(BadQos, BadSecurity) {
-  ExpectError("security: {enable: true}\n",
-              R"(^qos\.yaml:1:12: security\.enable: unknown key 'enable' \(allowed: enabled, )"
-              R"(pki_dir\)$)");
-  ExpectError("security: maybe\n", R"(^qos\.yaml:1:11: security: expected true or false, )");
-  ExpectError("security: [on]\n",
-              R"(^qos\.yaml:1:11: security: expected on, off or a map \{enabled, pki_dir\}, )");
-  ExpectError("security: {enabled: 1}\n", R"(^qos\.yaml:1:21: security\.enabled: expected true )");
+  ExpectQosError("security: {enable: true}\n",
+                 R"(^qos\.yaml:1:12: security\.enable: unknown key 'enable' \(allowed: enabled, )"
+                 R"(pki_dir\)$)");
+  ExpectQosError("security: maybe\n", R"(^qos\.yaml:1:11: security: expected true or false, )");
+  ExpectQosError("security: [on]\n",
+                 R"(^qos\.yaml:1:11: security: expected on, off or a map \{enabled, pki_dir\}, )");
+  ExpectQosError("security: {enabled: 1}\n",
+                 R"(^qos\.yaml:1:21: security\.enabled: expected true )");
 }
 
 TEST(BadQos, DuplicateKey) {
-  ExpectError("transport: shm\ntransport: udp\n",
-              R"(^qos\.yaml:2:1: transport: duplicate key 'transport'$)");
+  ExpectQosError("transport: shm\ntransport: udp\n",
+                 R"(^qos\.yaml:2:1: transport: duplicate key 'transport'$)");
 }
 
 TEST(BadQos, WrongType) {
-  ExpectError("domain_id: \"42\"\n",
-              R"(^qos\.yaml:1:12: domain_id: expected an integer, found the quoted string "42"$)");
-  ExpectError("domain_id: 4.2\n",
-              R"(^qos\.yaml:1:12: domain_id: expected an integer, found '4\.2'$)");
-  ExpectError("lease_duration: [3]\n",
-              R"(^qos\.yaml:1:17: lease_duration: expected a number, found a sequence of 1 )"
-              R"(item\(s\)$)");
-  ExpectError("deadline_factor: .inf\n",
-              R"(^qos\.yaml:1:18: deadline_factor: expected a finite number, found '\.inf'$)");
-  ExpectError("discovery: simple\n",
-              R"(^qos\.yaml:1:12: discovery: expected a map, found 'simple'$)");
-  ExpectError("topics:\n  clock:\n",
-              R"(^qos\.yaml:2:3: topics\.clock: expected a map, found null$)");
-  ExpectError("[1, 2]\n", R"(^qos\.yaml:1:1: the document must be a map of DDS settings, )"
-                          R"(found a sequence of 2 item\(s\)$)");
+  ExpectQosError(
+      "domain_id: \"42\"\n",
+      R"(^qos\.yaml:1:12: domain_id: expected an integer, found the quoted string "42"$)");
+  ExpectQosError("domain_id: 4.2\n",
+                 R"(^qos\.yaml:1:12: domain_id: expected an integer, found '4\.2'$)");
+  ExpectQosError("lease_duration: [3]\n",
+                 R"(^qos\.yaml:1:17: lease_duration: expected a number, found a sequence of 1 )"
+                 R"(item\(s\)$)");
+  ExpectQosError("deadline_factor: .inf\n",
+                 R"(^qos\.yaml:1:18: deadline_factor: expected a finite number, found '\.inf'$)");
+  ExpectQosError("discovery: simple\n",
+                 R"(^qos\.yaml:1:12: discovery: expected a map, found 'simple'$)");
+  ExpectQosError("topics:\n  clock:\n",
+                 R"(^qos\.yaml:2:3: topics\.clock: expected a map, found null$)");
+  ExpectQosError("[1, 2]\n", R"(^qos\.yaml:1:1: the document must be a map of DDS settings, )"
+                             R"(found a sequence of 2 item\(s\)$)");
 }
 
 TEST(BadQos, DomainOutOfRange) {
-  ExpectError("domain_id: 231\n",
-              R"(^qos\.yaml:1:12: domain_id: a DDS domain id must be in 0\.\.230, got 231$)");
-  ExpectError("domain_id: -1\n",
-              R"(^qos\.yaml:1:12: domain_id: a DDS domain id must be in 0\.\.230, got -1$)");
+  ExpectQosError("domain_id: 231\n",
+                 R"(^qos\.yaml:1:12: domain_id: a DDS domain id must be in 0\.\.230, got 231$)");
+  ExpectQosError("domain_id: -1\n",
+                 R"(^qos\.yaml:1:12: domain_id: a DDS domain id must be in 0\.\.230, got -1$)");
 }
 
 TEST(BadQos, BadTransportName) {
-  ExpectError("transport: tcp\n",
-              R"(^qos\.yaml:1:12: transport: unknown transport 'tcp' \(allowed: shm, udp, both, )"
-              R"(xml\)$)");
-  ExpectError("transport: \"udp\"\n",
-              R"(^qos\.yaml:1:12: transport: expected one of shm, udp, both, xml, found the )"
-              R"(quoted string "udp"$)");
-  ExpectError("discovery: {mode: multicast}\n",
-              R"(^qos\.yaml:1:19: discovery\.mode: unknown discovery mode 'multicast' )"
-              R"(\(allowed: simple, server\)$)");
+  ExpectQosError(
+      "transport: tcp\n",
+      R"(^qos\.yaml:1:12: transport: unknown transport 'tcp' \(allowed: shm, udp, both, )"
+      R"(xml\)$)");
+  ExpectQosError("transport: \"udp\"\n",
+                 R"(^qos\.yaml:1:12: transport: expected one of shm, udp, both, xml, found the )"
+                 R"(quoted string "udp"$)");
+  ExpectQosError("discovery: {mode: multicast}\n",
+                 R"(^qos\.yaml:1:19: discovery\.mode: unknown discovery mode 'multicast' )"
+                 R"(\(allowed: simple, server\)$)");
 }
 
 TEST(BadQos, BadServerAddress) {
   for (const std::string bad : {"localhost", "256.0.0.1", "1.2.3", "1.2.3.4.5", "01.2.3.4",
                                 "1..2.3", "1.2.3.4 ", "1.2.3.-4", "1.2.3.1000", "::1"}) {
-    ExpectError("discovery:\n  server: '" + bad + "'\n",
-                R"(^qos\.yaml:2:11: discovery\.server: expected an IPv4 address a\.b\.c\.d .*, )"
-                R"(found the quoted string ")" +
-                    std::regex_replace(bad, std::regex(R"([.])"), R"(\.)") + "\"$");
+    ExpectQosError("discovery:\n  server: '" + bad + "'\n",
+                   R"(^qos\.yaml:2:11: discovery\.server: expected an IPv4 address a\.b\.c\.d .*, )"
+                   R"(found the quoted string ")" +
+                       std::regex_replace(bad, std::regex(R"([.])"), R"(\.)") + "\"$");
   }
-  ExpectError("discovery: {server: 192.168.1}\n",
-              R"(^qos\.yaml:1:21: discovery\.server: expected an IPv4 address a\.b\.c\.d )"
-              R"(\(four numbers 0\.\.255, no leading zeros\), found '192\.168\.1'$)");
-  EXPECT_EQ(ParseDdsSettings("discovery: {server: 0.0.0.0}\n", kSource).server_address, "0.0.0.0");
+  ExpectQosError("discovery: {server: 192.168.1}\n",
+                 R"(^qos\.yaml:1:21: discovery\.server: expected an IPv4 address a\.b\.c\.d )"
+                 R"(\(four numbers 0\.\.255, no leading zeros\), found '192\.168\.1'$)");
+  EXPECT_EQ(ParseDdsSettings("discovery: {server: 0.0.0.0}\n", kQosSource).server_address,
+            "0.0.0.0");
 }
 
 TEST(BadQos, PortOutOfRange) {
-  ExpectError("discovery:\n  port: 0\n",
-              R"(^qos\.yaml:2:9: discovery\.port: a UDP port must be in 1\.\.65535, got 0$)");
-  ExpectError("discovery:\n  port: 65536\n",
-              R"(^qos\.yaml:2:9: discovery\.port: a UDP port must be in 1\.\.65535, got 65536$)");
-  ExpectError("discovery:\n  server_id: 256\n",
-              R"(^qos\.yaml:2:14: discovery\.server_id: a discovery server id .* must be in )"
-              R"(0\.\.255, got 256$)");
+  ExpectQosError("discovery:\n  port: 0\n",
+                 R"(^qos\.yaml:2:9: discovery\.port: a UDP port must be in 1\.\.65535, got 0$)");
+  ExpectQosError(
+      "discovery:\n  port: 65536\n",
+      R"(^qos\.yaml:2:9: discovery\.port: a UDP port must be in 1\.\.65535, got 65536$)");
+  ExpectQosError("discovery:\n  server_id: 256\n",
+                 R"(^qos\.yaml:2:14: discovery\.server_id: a discovery server id .* must be in )"
+                 R"(0\.\.255, got 256$)");
 }
 
 TEST(BadQos, MissionNotTransientLocal) {
-  ExpectError("topics:\n  mission: {reliability: reliable, durability: volatile}\n",
-              R"(^qos\.yaml:2:48: topics\.mission\.durability: the mission topic must be )"
-              R"(transient_local, not volatile: agents that join late must still get the )"
-              R"(mission)");
+  ExpectQosError("topics:\n  mission: {reliability: reliable, durability: volatile}\n",
+                 R"(^qos\.yaml:2:48: topics\.mission\.durability: the mission topic must be )"
+                 R"(transient_local, not volatile: agents that join late must still get the )"
+                 R"(mission)");
   // The other topics may be volatile.
-  EXPECT_NO_THROW(ParseDdsSettings("topics:\n  netem_config: {durability: volatile}\n", kSource));
+  EXPECT_NO_THROW(
+      ParseDdsSettings("topics:\n  netem_config: {durability: volatile}\n", kQosSource));
 }
 
 TEST(BadQos, MissionBestEffort) {
-  ExpectError("topics:\n  mission:\n    reliability: best_effort\n",
-              R"(^qos\.yaml:3:18: topics\.mission\.reliability: the mission topic must be )"
-              R"(reliable, not best_effort: .*late joiners.* must get the mission$)");
+  ExpectQosError("topics:\n  mission:\n    reliability: best_effort\n",
+                 R"(^qos\.yaml:3:18: topics\.mission\.reliability: the mission topic must be )"
+                 R"(reliable, not best_effort: .*late joiners.* must get the mission$)");
 }
 
 TEST(BadQos, HistoryZero) {
-  ExpectError("topics:\n  state: {history: 0}\n",
-              R"(^qos\.yaml:2:20: topics\.state\.history: a KEEP_LAST history depth must be )"
-              R"(>= 1 \(or keep_all\), got 0$)");
-  ExpectError("topics:\n  clock: {history: keep_last}\n",
-              R"(^qos\.yaml:2:20: topics\.clock\.history: expected keep_all or an integer )"
-              R"(depth >= 1, found 'keep_last'$)");
-  ExpectError("topics:\n  clock: {history: 4294967296}\n",
-              R"(^qos\.yaml:2:20: topics\.clock\.history: a KEEP_LAST history depth must be )"
-              R"(<= 2147483647, got 4294967296$)");
+  ExpectQosError("topics:\n  state: {history: 0}\n",
+                 R"(^qos\.yaml:2:20: topics\.state\.history: a KEEP_LAST history depth must be )"
+                 R"(>= 1 \(or keep_all\), got 0$)");
+  ExpectQosError("topics:\n  clock: {history: keep_last}\n",
+                 R"(^qos\.yaml:2:20: topics\.clock\.history: expected keep_all or an integer )"
+                 R"(depth >= 1, found 'keep_last'$)");
+  ExpectQosError("topics:\n  clock: {history: 4294967296}\n",
+                 R"(^qos\.yaml:2:20: topics\.clock\.history: a KEEP_LAST history depth must be )"
+                 R"(<= 2147483647, got 4294967296$)");
 }
 
 TEST(BadQos, NegativeLifespan) {
-  ExpectError("lifespan: -0.5\n",
-              R"(^qos\.yaml:1:11: lifespan: must be > 0 seconds, or t_m for the swarm's delay )"
-              R"(bound, got -0\.5$)");
-  ExpectError("lifespan: 0\n", R"(^qos\.yaml:1:11: lifespan: must be > 0 seconds.*, got 0$)");
-  ExpectError("lifespan: tm\n",
-              R"(^qos\.yaml:1:11: lifespan: expected t_m or a number of seconds > 0, found 'tm'$)");
-  ExpectError("lease_duration: 0\n", R"(^qos\.yaml:1:17: lease_duration: must be > 0, got 0$)");
+  ExpectQosError("lifespan: -0.5\n",
+                 R"(^qos\.yaml:1:11: lifespan: must be > 0 seconds, or t_m for the swarm's delay )"
+                 R"(bound, got -0\.5$)");
+  ExpectQosError("lifespan: 0\n", R"(^qos\.yaml:1:11: lifespan: must be > 0 seconds.*, got 0$)");
+  ExpectQosError(
+      "lifespan: tm\n",
+      R"(^qos\.yaml:1:11: lifespan: expected t_m or a number of seconds > 0, found 'tm'$)");
+  ExpectQosError("lease_duration: 0\n", R"(^qos\.yaml:1:17: lease_duration: must be > 0, got 0$)");
 }
 
 TEST(BadQos, MissingProfilesFile) {
-  ExpectError("transport: xml\nprofiles_file: /nonexistent/skein_profiles.xml\n",
-              R"(^qos\.yaml:2:16: profiles_file: the Fast DDS XML profiles file )"
-              R"('/nonexistent/skein_profiles\.xml' does not exist$)");
+  ExpectQosError("transport: xml\nprofiles_file: /nonexistent/skein_profiles.xml\n",
+                 R"(^qos\.yaml:2:16: profiles_file: the Fast DDS XML profiles file )"
+                 R"('/nonexistent/skein_profiles\.xml' does not exist$)");
 }
 
 TEST_F(QosFiles, MissingProfilesFileNamesTheResolvedPath) {
@@ -425,10 +433,10 @@ TEST_F(QosFiles, MissingProfilesFileNamesTheResolvedPath) {
 }
 
 TEST(BadQos, YamlSyntaxError) {
-  ExpectError("domain_id: 42\ntopics:\n  state: {reliability: reliable\n",
-              R"(^qos\.yaml:4:1: YAML syntax error: end of map flow not found$)");
-  ExpectError("domain_id: 42\ntransport: shm\n  discovery: {}\n",
-              R"(^qos\.yaml:3:[0-9]+: YAML syntax error: .+)");
+  ExpectQosError("domain_id: 42\ntopics:\n  state: {reliability: reliable\n",
+                 R"(^qos\.yaml:4:1: YAML syntax error: end of map flow not found$)");
+  ExpectQosError("domain_id: 42\ntransport: shm\n  discovery: {}\n",
+                 R"(^qos\.yaml:3:[0-9]+: YAML syntax error: .+)");
 }
 
 TEST(BadQos, MissingQosFile) {

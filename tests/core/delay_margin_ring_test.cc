@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "graphs.h"
 #include "skein/core/delay_margin.h"
 
 namespace skein::core {
@@ -17,12 +18,6 @@ namespace {
 // The ring scenarios' gains and step (config/scale_ring_*.yaml, the paper's Figs. 4-6).
 constexpr Gains kGains{0.08, 0.13};
 constexpr double kSigmaS = 0.2;
-
-Topology Ring(int n) {
-  std::vector<Edge> e;
-  for (int i = 0; i < n; ++i) e.push_back({i, (i + 1) % n});
-  return Topology(n, e);
-}
 
 // Small budgets that leave some taus exhaustive and sample the others with a fixed number of
 // assignments (min = max), and no coordinate ascent (zero work budget): both paths then evaluate
@@ -76,7 +71,7 @@ class RingPathTest : public ::testing::TestWithParam<std::tuple<int, DelayClass>
 
 TEST_P(RingPathTest, SameMarginVerdictsAndWorstRhoAsDensePath) {
   const auto [n, cls] = GetParam();
-  const Topology ring = Ring(n);
+  const Topology ring = testing::RingTopology(n);
   const DelayMarginResult fast = CalcConstantDelayMargin(ring, kGains, kSigmaS, cls, Options(true));
   const DelayMarginResult dense =
       CalcConstantDelayMargin(ring, kGains, kSigmaS, cls, Options(false));
@@ -96,7 +91,7 @@ INSTANTIATE_TEST_SUITE_P(Rings, RingPathTest,
 // With the coordinate ascent on (a large work budget, so both paths run its four passes): its
 // improvements need rho values, from Radius.
 TEST(RingPath, SameAnswersWithCoordinateAscent) {
-  const Topology ring = Ring(9);
+  const Topology ring = testing::RingTopology(9);
   DelayMarginOptions fast = Options(true), dense = Options(false);
   fast.sample_work_budget = dense.sample_work_budget = 1e15;
   fast.tau_cap = dense.tau_cap = 3;
@@ -110,7 +105,7 @@ TEST(RingPath, SameAnswersWithCoordinateAscent) {
 // canonical assignment is checked, some by winding counts, so it is "winding" and not proven,
 // where the dense path proves it.
 TEST(RingPath, WindingCountsAreNotAProof) {
-  const Topology ring = Ring(14);
+  const Topology ring = testing::RingTopology(14);
   DelayMarginOptions fast = Options(true), dense = Options(false);
   fast.tau_cap = dense.tau_cap = 1;
   fast.exhaustive_budget = dense.exhaustive_budget = 1000;
@@ -132,7 +127,7 @@ TEST(RingPath, WindingCountsAreNotAProof) {
 // supplies rho, so the answers stay the same. (A count of -1 needs a zero on the circle to
 // rounding level, which no assignment here is known to give.)
 TEST(RingPath, RadiusNotConvergedFallsBackToDense) {
-  const Topology ring = Ring(10);
+  const Topology ring = testing::RingTopology(10);
   DelayMarginOptions fast = Options(true);
   fast.ring_rel_tol = -1.0;
   fast.tau_cap = 3;
@@ -155,13 +150,15 @@ TEST(RingPath, OnlyOnRingsAtOrAboveTheThreshold) {
   }
   o.ring_solver_min_agents = 11;
   for (const TauVerdict& v :
-       CalcConstantDelayMargin(Ring(10), kGains, kSigmaS, DelayClass::kInternal, o).per_tau) {
+       CalcConstantDelayMargin(testing::RingTopology(10), kGains, kSigmaS, DelayClass::kInternal, o)
+           .per_tau) {
     EXPECT_EQ(v.winding_verdicts + v.ring_fallbacks, 0);
   }
   o.ring_solver_min_agents = 3;
   o.use_structure = false;
   for (const TauVerdict& v :
-       CalcConstantDelayMargin(Ring(10), kGains, kSigmaS, DelayClass::kInternal, o).per_tau) {
+       CalcConstantDelayMargin(testing::RingTopology(10), kGains, kSigmaS, DelayClass::kInternal, o)
+           .per_tau) {
     EXPECT_EQ(v.winding_verdicts + v.ring_fallbacks, 0);
   }
 }

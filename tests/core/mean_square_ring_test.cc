@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "graphs.h"
 #include "paper_spec.h"
 #include "skein/core/mean_square.h"
 #include "skein/core/stability.h"
@@ -18,16 +19,10 @@
 namespace skein::core {
 namespace {
 
-std::vector<Edge> Ring(int n) {
-  std::vector<Edge> e;
-  for (int i = 0; i < n; ++i) e.push_back({i, (i + 1) % n});
-  return e;
-}
-
 SwarmSpec RingSpec(int n, double p, const Gains& gains) {
   SwarmSpec s = testing::PaperSpec(p, 0.2);
   s.num_agents = n;
-  s.edges = Ring(n);
+  s.edges = testing::RingEdges(n);
   s.gains = gains;
   return s;
 }

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
 
+#include "graphs.h"
+
 namespace skein::core {
 namespace {
 
@@ -35,12 +37,6 @@ double DenseRingRho(int n, const std::vector<int>& self, const std::vector<int>&
   return Eigen::EigenSolver<Eigen::MatrixXd>(f, false).eigenvalues().cwiseAbs().maxCoeff();
 }
 
-Topology Ring(int n) {
-  std::vector<Edge> e;
-  for (int i = 0; i < n; ++i) e.push_back({i, (i + 1) % n});
-  return Topology(n, e);
-}
-
 // Random assignments on rings 3..16 (internal, channel, both) against the test's dense companion.
 TEST(RingDelayRadiusTest, MatchesDenseEigenvaluesOnSmallRings) {
   const Gains gains{0.08, 0.13};
@@ -49,7 +45,7 @@ TEST(RingDelayRadiusTest, MatchesDenseEigenvaluesOnSmallRings) {
   int stable = 0, unstable = 0;
   for (int trial = 0; trial < 150; ++trial) {
     const int n = 3 + trial % 14, tau = 1 + (trial / 14) % 6, cls = trial % 3;
-    const Topology ring = Ring(n);
+    const Topology ring = testing::RingTopology(n);
     ConstantDelays d = ConstantDelays::Zero(ring);
     std::uniform_int_distribution<int> u(0, tau);
     if (cls != 1) {
@@ -84,7 +80,7 @@ TEST(RingDelayRadiusTest, MatchesDenseEigenvaluesOnSmallRings) {
 TEST(RingDelayRadiusTest, JustStableAndJustUnstable) {
   const Gains gains{0.08, 0.13};
   for (const int n : {4, 8, 13}) {
-    const Topology ring = Ring(n);
+    const Topology ring = testing::RingTopology(n);
     const RingDelayRadiusSolver solver(ring, gains, 0.2);
     for (const int tau : {2, 3}) {
       for (const bool all : {true, false}) {

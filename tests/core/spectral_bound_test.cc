@@ -15,6 +15,7 @@
 
 #include <Eigen/Dense>
 
+#include "graphs.h"
 #include "skein/core/gain_gate.h"
 #include "skein/core/random.h"
 #include "skein/core/stability.h"
@@ -23,7 +24,7 @@
 namespace skein::core {
 namespace {
 
-constexpr double kSigma = 0.2;
+constexpr double kJurySigmaS = 0.2;
 
 // Eigenvalues of I + L, ascending, from a dense matrix assembled from the edges.
 Eigen::VectorXd DenseShifted(int n, const std::vector<Edge>& edges) {
@@ -42,18 +43,6 @@ struct Graph {
   int n;
   std::vector<Edge> edges;
 };
-
-std::vector<Edge> Star(int n) {
-  std::vector<Edge> e;
-  for (int i = 1; i < n; ++i) e.push_back({0, i});
-  return e;
-}
-
-std::vector<Edge> Path(int n) {
-  std::vector<Edge> e;
-  for (int i = 0; i + 1 < n; ++i) e.push_back({i, i + 1});
-  return e;
-}
 
 // Erdős–Rényi G(n, p) from a counter-based hash (any fixed seed).
 std::vector<Edge> Random(int n, double p, std::uint64_t seed) {
@@ -81,9 +70,9 @@ std::vector<Graph> ManyGraphs() {
   std::vector<Graph> g;
   for (const int n : {2, 3, 4, 5, 7, 8, 31, 64, 101})
     g.push_back({"ring", n, Generated(n, K::kRing)});
-  for (const int n : {2, 3, 6, 17, 50}) g.push_back({"star", n, Star(n)});
+  for (const int n : {2, 3, 6, 17, 50}) g.push_back({"star", n, testing::StarEdges(n - 1)});
   for (const int n : {2, 3, 9, 40}) g.push_back({"complete", n, Generated(n, K::kComplete)});
-  for (const int n : {2, 5, 33}) g.push_back({"path", n, Path(n)});
+  for (const int n : {2, 5, 33}) g.push_back({"path", n, testing::PathEdges(n)});
   for (const int d : {1, 2, 3, 4, 6, 9}) {
     for (const std::uint64_t seed : {1ULL, 2ULL, 77ULL}) {
       g.push_back({"regular" + std::to_string(d), 60, Generated(60, K::kRandomRegular, d, seed)});
@@ -135,7 +124,7 @@ TEST(SpectralBoundTest, ClosedFormsAndBipartiteTightness) {
   // Star K_{1,n-1}: lambda_max(L) = n, Grone–Merris d_max + 1 = n is tight from below and the
   // degree bounds d_i + m_i = n from above.
   for (const int n : {3, 10, 300}) {
-    const LambdaTopEnclosure e = EncloseLambdaTop(Topology(n, Star(n)));
+    const LambdaTopEnclosure e = EncloseLambdaTop(Topology(n, testing::StarEdges(n - 1)));
     EXPECT_NEAR(e.lower, n + 1.0, 1e-9);
     EXPECT_NEAR(e.upper, n + 1.0, 1e-9);
   }
@@ -153,7 +142,8 @@ TEST(SpectralBoundTest, ClosedFormsAndBipartiteTightness) {
   // ratio of the signless Laplacian (similar to L on a bipartite graph) converges to it, below
   // Anderson–Morley's 4.
   const int n = 9;
-  const LambdaTopEnclosure p = EncloseLambdaTop(Topology(n, Path(n)), {300, 1e-12, 2000});
+  const LambdaTopEnclosure p =
+      EncloseLambdaTop(Topology(n, testing::PathEdges(n)), {300, 1e-12, 2000});
   const double want = 3.0 + 2.0 * std::cos(std::numbers::pi / n);
   EXPECT_EQ(p.upper_method, "collatz_wielandt");
   EXPECT_GE(p.upper, want - 1e-12);
@@ -171,7 +161,7 @@ TEST(SpectralBoundTest, Regular6At4096IsEnclosedAroundTheKestenMcKayEdge) {
 }
 
 // The dense verdict for gains against the exact lambda_top.
-bool DenseStable(const Gains& g, double top) { return CheckJury(g, kSigma, top); }
+bool DenseStable(const Gains& g, double top) { return CheckJury(g, kJurySigmaS, top); }
 
 TEST(SpectralBoundTest, FastVerdictEqualsDenseWhereDecisiveAndAroundTheBoundary) {
   using K = TopologyGeneratorSpec::Kind;
@@ -182,7 +172,7 @@ TEST(SpectralBoundTest, FastVerdictEqualsDenseWhereDecisiveAndAroundTheBoundary)
                                      {"regular6_512", 512, Generated(512, K::kRandomRegular, 6)},
                                      {"regular3_400", 400, Generated(400, K::kRandomRegular, 3)},
                                      {"gnp300", 300, Random(300, 0.03, 9)},
-                                     {"star300", 300, Star(300)}};
+                                     {"star300", 300, testing::StarEdges(300 - 1)}};
   for (const Graph& g : graphs) {
     SCOPED_TRACE(g.name);
     const Topology t(g.n, g.edges);
@@ -192,16 +182,16 @@ TEST(SpectralBoundTest, FastVerdictEqualsDenseWhereDecisiveAndAroundTheBoundary)
     EXPECT_EQ(ModeSetMethodName(fast.method), "sparse_interval_bound");
     for (const double k1 : {0.02, 0.08, 0.5}) {
       // The Jury upper end at the exact top, and k2 values around it and across the gap.
-      const double boundary = CalcJuryK2Interval(k1, kSigma, top).hi;
-      const double upper_end = CalcJuryK2Interval(k1, kSigma, fast.lambda_top).hi;
-      const double lower_end = CalcJuryK2Interval(k1, kSigma, fast.lambda_top_lower).hi;
-      std::vector<double> k2s = {boundary * (1 - 1e-6),  boundary * (1 + 1e-6),
-                                 upper_end * (1 - 1e-9), lower_end * (1 + 1e-9),
-                                 kSigma * k1 * 0.999,    kSigma * k1 * 1.001};
+      const double boundary = CalcJuryK2Interval(k1, kJurySigmaS, top).hi;
+      const double upper_end = CalcJuryK2Interval(k1, kJurySigmaS, fast.lambda_top).hi;
+      const double lower_end = CalcJuryK2Interval(k1, kJurySigmaS, fast.lambda_top_lower).hi;
+      std::vector<double> k2s = {boundary * (1 - 1e-6),    boundary * (1 + 1e-6),
+                                 upper_end * (1 - 1e-9),   lower_end * (1 + 1e-9),
+                                 kJurySigmaS * k1 * 0.999, kJurySigmaS * k1 * 1.001};
       for (int s = 0; s <= 40; ++s) k2s.push_back(0.5 * upper_end + s * (lower_end * 1.5) / 40);
       for (const double k2 : k2s) {
         const Gains gains{k1, k2};
-        const JuryVerdict v = DecideJury(gains, kSigma, fast);
+        const JuryVerdict v = DecideJury(gains, kJurySigmaS, fast);
         if (v != JuryVerdict::kUndecided) {
           EXPECT_EQ(v == JuryVerdict::kStable, DenseStable(gains, top)) << k1 << " " << k2;
         }
@@ -214,9 +204,10 @@ TEST(SpectralBoundTest, FastVerdictEqualsDenseWhereDecisiveAndAroundTheBoundary)
       // Where the enclosure is tight (the even ring, the star), the boundary is decided exactly.
       // (Unless the interval is empty: k1 = 0.5 on the star, sigma k1 = 0.1 > 2 / (sigma 301)).
       if (fast.lambda_top - fast.lambda_top_lower < 1e-9 * top &&
-          kSigma * k1 < boundary * (1 - 1e-6)) {
-        EXPECT_EQ(DecideJury({k1, boundary * (1 - 1e-6)}, kSigma, fast), JuryVerdict::kStable);
-        EXPECT_EQ(DecideJury({k1, boundary * (1 + 1e-6)}, kSigma, fast), JuryVerdict::kUnstable);
+          kJurySigmaS * k1 < boundary * (1 - 1e-6)) {
+        EXPECT_EQ(DecideJury({k1, boundary * (1 - 1e-6)}, kJurySigmaS, fast), JuryVerdict::kStable);
+        EXPECT_EQ(DecideJury({k1, boundary * (1 + 1e-6)}, kJurySigmaS, fast),
+                  JuryVerdict::kUnstable);
       }
     }
   }
@@ -241,7 +232,7 @@ TEST(SpectralBoundTest, SmallSwarmsKeepTheDenseReport) {
 SwarmSpec SpecOn(int n, std::vector<Edge> edges, Gains gains) {
   SwarmSpec s;
   s.num_agents = n;
-  s.sigma_s = kSigma;
+  s.sigma_s = kJurySigmaS;
   s.gains = gains;
   s.edges = std::move(edges);
   s.link.p = 0.7;
@@ -254,8 +245,8 @@ TEST(SpectralBoundTest, GateSaysUndecidedAndWhatToDo) {
   const ModeSet m = CalcOccurringModes(Topology(n, edges), LinkModelSpec{});
   ASSERT_LT(m.lambda_top_lower, m.lambda_top);  // 6-regular: ~11.5 vs 13
   const double k1 = 0.08;
-  const double mid = 0.5 * (CalcJuryK2Interval(k1, kSigma, m.lambda_top).hi +
-                            CalcJuryK2Interval(k1, kSigma, m.lambda_top_lower).hi);
+  const double mid = 0.5 * (CalcJuryK2Interval(k1, kJurySigmaS, m.lambda_top).hi +
+                            CalcJuryK2Interval(k1, kJurySigmaS, m.lambda_top_lower).hi);
   const DelayFreeVerdict undecided = CheckDelayFreeStability(SpecOn(n, edges, {k1, mid}));
   EXPECT_FALSE(undecided.stable);
   EXPECT_TRUE(undecided.undecided);
@@ -278,13 +269,14 @@ TEST(SpectralBoundTest, GateVerdictEqualsTheDenseJuryVerdictAtSmallN) {
                                      {"ring9", 9, Generated(9, K::kRing)},
                                      {"regular6_64", 64, Generated(64, K::kRandomRegular, 6)},
                                      {"gnp50", 50, Random(50, 0.1, 11)},
-                                     {"star20", 20, Star(20)}};
+                                     {"star20", 20, testing::StarEdges(20 - 1)}};
   for (const Graph& g : graphs) {
     SCOPED_TRACE(g.name);
     const double top = DenseShifted(g.n, g.edges).maxCoeff();
     for (const double k1 : {0.01, 0.08}) {
-      const double hi = CalcJuryK2Interval(k1, kSigma, top).hi;
-      for (const double k2 : {hi * (1 - 1e-6), hi * (1 + 1e-6), 0.5 * hi, 2.0 * hi, kSigma * k1}) {
+      const double hi = CalcJuryK2Interval(k1, kJurySigmaS, top).hi;
+      for (const double k2 :
+           {hi * (1 - 1e-6), hi * (1 + 1e-6), 0.5 * hi, 2.0 * hi, kJurySigmaS * k1}) {
         const DelayFreeVerdict v = CheckDelayFreeStability(SpecOn(g.n, g.edges, {k1, k2}));
         EXPECT_EQ(v.stable, DenseStable({k1, k2}, top)) << k1 << " " << k2;
         EXPECT_FALSE(v.undecided);

@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
 
+#include "graphs.h"
 #include "skein/core/topology.h"
 
 namespace skein::core {
@@ -96,12 +97,6 @@ std::vector<double> ProductSpectrum(const std::vector<double>& a, const std::vec
   return out;
 }
 
-void ExpectSpectrum(std::vector<double> want, const std::vector<double>& got) {
-  std::sort(want.begin(), want.end());
-  ASSERT_EQ(want.size(), got.size());
-  for (std::size_t k = 0; k < want.size(); ++k) EXPECT_NEAR(got[k], want[k], 1e-9) << "k = " << k;
-}
-
 // Runs `f` and expects it to throw E with a what() matching `pattern`.
 template <typename E>
 void ExpectThrows(const std::function<void()>& f, const std::string& pattern) {
@@ -146,9 +141,9 @@ TEST(TopologyGeneratorRing, PaperRingInFileOrder) {
 
 TEST(TopologyGeneratorRing, SpectrumIsTwoMinusTwoCos) {
   for (int n : {3, 4, 5, 8, 13, 40}) {
-    ExpectSpectrum(CycleSpectrum(n), LaplacianSpectrum(n, GenerateEdges(n, Ring())));
+    testing::ExpectSpectrum(CycleSpectrum(n), LaplacianSpectrum(n, GenerateEdges(n, Ring())), 1e-9);
   }
-  ExpectSpectrum({0.0, 2.0}, LaplacianSpectrum(2, GenerateEdges(2, Ring())));
+  testing::ExpectSpectrum({0.0, 2.0}, LaplacianSpectrum(2, GenerateEdges(2, Ring())), 1e-9);
 }
 
 // ---- Complete
@@ -172,7 +167,8 @@ TEST(TopologyGeneratorComplete, EdgeCountDegreesAndOrder) {
 
 TEST(TopologyGeneratorComplete, SpectrumIsZeroAndN) {
   for (int n : {1, 2, 3, 5, 9, 20}) {
-    ExpectSpectrum(CompleteSpectrum(n), LaplacianSpectrum(n, GenerateEdges(n, Complete())));
+    testing::ExpectSpectrum(CompleteSpectrum(n), LaplacianSpectrum(n, GenerateEdges(n, Complete())),
+                            1e-9);
   }
 }
 
@@ -220,7 +216,8 @@ TEST(TopologyGeneratorGrid, SpectrumIsSumOfFactorSpectra) {
         c.wrap ? ProductSpectrum(WrappedSpectrum(c.rows), WrappedSpectrum(c.cols))
                : ProductSpectrum(PathSpectrum(c.rows), PathSpectrum(c.cols));
     SCOPED_TRACE(std::to_string(c.rows) + " x " + std::to_string(c.cols) + (c.wrap ? " wrap" : ""));
-    ExpectSpectrum(want, LaplacianSpectrum(n, GenerateEdges(n, Grid(c.rows, c.cols, c.wrap))));
+    testing::ExpectSpectrum(
+        want, LaplacianSpectrum(n, GenerateEdges(n, Grid(c.rows, c.cols, c.wrap))), 1e-9);
   }
 }
 
@@ -267,7 +264,7 @@ TEST(TopologyGeneratorRandomRegular, SmallNIsCompleteGraph) {
   for (int n = 1; n <= 7; ++n) {
     const std::vector<Edge> edges = GenerateEdges(n, RandomRegular(6));
     EXPECT_EQ(edges.size(), static_cast<std::size_t>(n * (n - 1) / 2)) << "N = " << n;
-    ExpectSpectrum(CompleteSpectrum(n), LaplacianSpectrum(n, edges));
+    testing::ExpectSpectrum(CompleteSpectrum(n), LaplacianSpectrum(n, edges), 1e-9);
   }
 }
 

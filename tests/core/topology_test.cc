@@ -12,36 +12,11 @@
 
 #include <gtest/gtest.h>
 
+#include "graphs.h"
 #include "skein/core/random.h"
 
 namespace skein::core {
 namespace {
-
-std::vector<Edge> Ring(int n) {
-  std::vector<Edge> e;
-  for (int i = 0; i < n; ++i) e.push_back({i, (i + 1) % n});
-  return e;
-}
-
-std::vector<Edge> Path(int n) {
-  std::vector<Edge> e;
-  for (int i = 0; i + 1 < n; ++i) e.push_back({i, i + 1});
-  return e;
-}
-
-std::vector<Edge> Complete(int n) {
-  std::vector<Edge> e;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) e.push_back({i, j});
-  }
-  return e;
-}
-
-std::vector<Edge> Star(int leaves) {
-  std::vector<Edge> e;
-  for (int k = 1; k <= leaves; ++k) e.push_back({0, k});
-  return e;
-}
 
 // Eigenvalues of L (ascending) from the topology's shifted spectrum eig(I + L).
 std::vector<double> LaplacianSpectrum(const Topology& t,
@@ -53,18 +28,12 @@ std::vector<double> LaplacianSpectrum(const Topology& t,
   return out;
 }
 
-void ExpectSpectrum(std::vector<double> want, const std::vector<double>& got) {
-  std::sort(want.begin(), want.end());
-  ASSERT_EQ(want.size(), got.size());
-  for (std::size_t k = 0; k < want.size(); ++k) EXPECT_NEAR(got[k], want[k], 1e-10) << "k = " << k;
-}
-
 TEST(TopologyTest, RingSpectrumIsTwoMinusTwoCos) {
   for (int n = 3; n <= 12; ++n) {
     std::vector<double> want;
     for (int k = 0; k < n; ++k)
       want.push_back(2.0 - 2.0 * std::cos(2.0 * std::numbers::pi * k / n));
-    ExpectSpectrum(want, LaplacianSpectrum(Topology(n, Ring(n))));
+    testing::ExpectSpectrum(want, LaplacianSpectrum(Topology(n, testing::RingEdges(n))), 1e-10);
   }
 }
 
@@ -72,7 +41,7 @@ TEST(TopologyTest, PathSpectrumIsTwoMinusTwoCosOfHalfAngles) {
   for (int n = 2; n <= 10; ++n) {
     std::vector<double> want;
     for (int k = 0; k < n; ++k) want.push_back(2.0 - 2.0 * std::cos(std::numbers::pi * k / n));
-    ExpectSpectrum(want, LaplacianSpectrum(Topology(n, Path(n))));
+    testing::ExpectSpectrum(want, LaplacianSpectrum(Topology(n, testing::PathEdges(n))), 1e-10);
   }
 }
 
@@ -83,7 +52,8 @@ TEST(TopologyTest, RingWithOneLinkDownIsAPath) {
     alive[n - 1] = 0;
     std::vector<double> want;
     for (int k = 0; k < n; ++k) want.push_back(2.0 - 2.0 * std::cos(std::numbers::pi * k / n));
-    ExpectSpectrum(want, LaplacianSpectrum(Topology(n, Ring(n)), alive));
+    testing::ExpectSpectrum(want, LaplacianSpectrum(Topology(n, testing::RingEdges(n)), alive),
+                            1e-10);
   }
 }
 
@@ -91,7 +61,7 @@ TEST(TopologyTest, CompleteGraphSpectrumIsZeroAndN) {
   for (int n = 2; n <= 9; ++n) {
     std::vector<double> want(n, static_cast<double>(n));
     want[0] = 0.0;
-    ExpectSpectrum(want, LaplacianSpectrum(Topology(n, Complete(n))));
+    testing::ExpectSpectrum(want, LaplacianSpectrum(Topology(n, testing::CompleteEdges(n))), 1e-10);
   }
 }
 
@@ -100,7 +70,7 @@ TEST(TopologyTest, StarSpectrumIsZeroOnesAndLeavesPlusOne) {
     std::vector<double> want(m + 1, 1.0);
     want[0] = 0.0;
     want[m] = m + 1.0;
-    ExpectSpectrum(want, LaplacianSpectrum(Topology(m + 1, Star(m))));
+    testing::ExpectSpectrum(want, LaplacianSpectrum(Topology(m + 1, testing::StarEdges(m))), 1e-10);
   }
 }
 
@@ -125,7 +95,7 @@ TEST(TopologyTest, LaplacianRowsSumToZeroAndDegreesMatch) {
 }
 
 TEST(TopologyTest, ChannelIdsAreDistinctPerDirection) {
-  const Topology t(4, Ring(4));
+  const Topology t(4, testing::RingEdges(4));
   std::vector<int> ids;
   for (int e = 0; e < t.num_edges(); ++e) {
     const Edge& ed = t.edges()[e];
@@ -138,8 +108,9 @@ TEST(TopologyTest, ChannelIdsAreDistinctPerDirection) {
 
 TEST(TopologyTest, Lemma1BoundsLambdaMax) {
   std::vector<std::pair<int, std::vector<Edge>>> graphs = {
-      {4, Ring(4)},     {7, Ring(7)}, {6, Path(6)},
-      {5, Complete(5)}, {6, Star(5)}, {6, {{0, 1}, {0, 2}, {0, 3}, {3, 4}, {4, 5}, {1, 2}}}};
+      {4, testing::RingEdges(4)}, {7, testing::RingEdges(7)},
+      {6, testing::PathEdges(6)}, {5, testing::CompleteEdges(5)},
+      {6, testing::StarEdges(5)}, {6, {{0, 1}, {0, 2}, {0, 3}, {3, 4}, {4, 5}, {1, 2}}}};
   // A few seeded random graphs on 8 agents.
   for (int g = 0; g < 5; ++g) {
     std::vector<Edge> e;
@@ -158,9 +129,9 @@ TEST(TopologyTest, Lemma1BoundsLambdaMax) {
     EXPECT_GE(t.CalcLemma1Bound() + 1e-12, lmax);
   }
   // Closed forms: d_i + m_i = 4 on every ring; on a star K_{1,m} it is m + 1 = lambda_max.
-  EXPECT_DOUBLE_EQ(Topology(5, Ring(5)).CalcLemma1Bound(), 4.0);
-  EXPECT_DOUBLE_EQ(Topology(6, Star(5)).CalcLemma1Bound(), 6.0);
-  EXPECT_DOUBLE_EQ(Topology(5, Complete(5)).CalcLemma1Bound(), 8.0);  // (N-1) + (N-1)
+  EXPECT_DOUBLE_EQ(Topology(5, testing::RingEdges(5)).CalcLemma1Bound(), 4.0);
+  EXPECT_DOUBLE_EQ(Topology(6, testing::StarEdges(5)).CalcLemma1Bound(), 6.0);
+  EXPECT_DOUBLE_EQ(Topology(5, testing::CompleteEdges(5)).CalcLemma1Bound(), 8.0);  // (N-1) + (N-1)
   EXPECT_DOUBLE_EQ(Topology(3, {}).CalcLemma1Bound(), 0.0);
 }
 

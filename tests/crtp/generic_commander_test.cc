@@ -14,12 +14,13 @@
 #include <vector>
 
 #include "expect_throw.h"
+#include "wire_hex.h"
 
 namespace skein::crtp {
 namespace {
 
-Packet Wire(const std::string& hex) { return Packet::FromWire(FromHex(hex)); }
-std::string Hex(const Packet& p) { return ToHex(p.ToWire()); }
+using testing::Hex;
+using testing::Wire;
 
 float Dot(const Quaternion& a, const Quaternion& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;

@@ -11,12 +11,13 @@
 #include <string>
 
 #include "expect_throw.h"
+#include "wire_hex.h"
 
 namespace skein::crtp {
 namespace {
 
-Packet Wire(const std::string& hex) { return Packet::FromWire(FromHex(hex)); }
-std::string Hex(const Packet& p) { return ToHex(p.ToWire()); }
+using testing::Hex;
+using testing::Wire;
 
 void ExpectRoundTrip(const LocalizationMessage& message, const std::string& hex) {
   EXPECT_EQ(Hex(EncodeLocalization(message)), hex);

@@ -13,12 +13,13 @@
 #include <vector>
 
 #include "expect_throw.h"
+#include "wire_hex.h"
 
 namespace skein::crtp {
 namespace {
 
-Packet Wire(const std::string& hex) { return Packet::FromWire(FromHex(hex)); }
-std::string Hex(const Packet& p) { return ToHex(p.ToWire()); }
+using testing::Hex;
+using testing::Wire;
 
 std::vector<std::uint8_t> Iota(std::size_t n, std::uint8_t first = 0) {
   std::vector<std::uint8_t> v(n);

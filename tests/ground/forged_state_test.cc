@@ -11,7 +11,7 @@
 namespace skein::ground {
 namespace {
 
-core::SwarmSpec TwoAgents() {
+core::SwarmSpec TwoAgentMission() {
   core::SwarmSpec s;
   s.num_agents = 2;
   s.edges = {{0, 1}};
@@ -19,7 +19,7 @@ core::SwarmSpec TwoAgents() {
   return s;
 }
 
-dds::StateReport State(int id, std::int64_t step, double x, std::uint32_t revision) {
+dds::StateReport Report(int id, std::int64_t step, double x, std::uint32_t revision) {
   dds::StateReport r;
   r.agent_id = id;
   r.step = step;
@@ -31,15 +31,15 @@ dds::StateReport State(int id, std::int64_t step, double x, std::uint32_t revisi
 TEST(ForgedStateTest, OnlyTheAgentsOwnStatesOfThisMissionAreRecorded) {
   const std::string db = ::testing::TempDir() + "/forged_state_test.sqlite";
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db + suffix);
-  const core::SwarmSpec spec = TwoAgents();
+  const core::SwarmSpec spec = TwoAgentMission();
   Recorder rec(db, Recorder::OpenMode::kCreate);
   LiveView live(spec, 2.0, 0.0);
   RecordingSession session(spec, &rec, &live);
   session.set_mission_revision(7);
-  session.OnState("skein_agent_1", State(1, 3, 1.0, 7), 1, 0.0);    // honest
-  session.OnState("skein_agent_2", State(1, 3, 666.0, 7), 1, 0.0);  // agent 2 posing as 1
-  session.OnState("skein_netem", State(1, 4, 666.0, 7), 1, 0.0);    // netem posing as 1
-  session.OnState("skein_agent_1", State(1, 5, 666.0, 6), 1, 0.0);  // an earlier mission's
+  session.OnState("skein_agent_1", Report(1, 3, 1.0, 7), 1, 0.0);    // honest
+  session.OnState("skein_agent_2", Report(1, 3, 666.0, 7), 1, 0.0);  // agent 2 posing as 1
+  session.OnState("skein_netem", Report(1, 4, 666.0, 7), 1, 0.0);    // netem posing as 1
+  session.OnState("skein_agent_1", Report(1, 5, 666.0, 6), 1, 0.0);  // an earlier mission's
   rec.Commit();
   int rows = 0;
   rec.ForEachState([&](const StoredState& s) {

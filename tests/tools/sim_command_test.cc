@@ -28,7 +28,7 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-const std::string kPaperConfig = SKEIN_CONFIG_DIR "/paper_switching_tau2.yaml";
+const std::string kPaperScenarioFile = SKEIN_CONFIG_DIR "/paper_switching_tau2.yaml";
 
 class SimCommandTest : public ::testing::Test {
  protected:
@@ -63,9 +63,10 @@ class SimCommandTest : public ::testing::Test {
 };
 
 TEST_F(SimCommandTest, JsonSummaryEqualsTheSimulatorsSummary) {
-  Parse({"--config", kPaperConfig, "--json"});
+  Parse({"--config", kPaperScenarioFile, "--json"});
   const json j = RunJson();
-  const core::SimulationSummary s = core::RunSimulation(config::LoadSwarmSpec(kPaperConfig), {});
+  const core::SimulationSummary s =
+      core::RunSimulation(config::LoadSwarmSpec(kPaperScenarioFile), {});
   EXPECT_EQ(j["steps"], 2000);  // the config's
   EXPECT_EQ(j["num_agents"], 4);
   EXPECT_EQ(j["tail_start_step"], s.tail_start_step);
@@ -82,12 +83,13 @@ TEST_F(SimCommandTest, JsonSummaryEqualsTheSimulatorsSummary) {
 }
 
 TEST_F(SimCommandTest, OverridesStepsSeedAndCompensation) {
-  Parse({"--config", kPaperConfig, "--json", "--steps", "300", "--seed", "5", "--compensate"});
+  Parse(
+      {"--config", kPaperScenarioFile, "--json", "--steps", "300", "--seed", "5", "--compensate"});
   EXPECT_EQ(options_.steps, 300);
   EXPECT_EQ(options_.seed, 5u);
   EXPECT_TRUE(options_.compensate);
   const json j = RunJson();
-  core::SwarmSpec spec = config::LoadSwarmSpec(kPaperConfig);
+  core::SwarmSpec spec = config::LoadSwarmSpec(kPaperScenarioFile);
   spec.steps = 300;
   spec.seed = 5;
   spec.delay_compensated = true;
@@ -98,7 +100,7 @@ TEST_F(SimCommandTest, OverridesStepsSeedAndCompensation) {
 }
 
 TEST_F(SimCommandTest, OutWritesTheCsvsAndTheSummary) {
-  Parse({"--config", kPaperConfig, "--steps", "10", "--out", dir_.string(), "--quiet"});
+  Parse({"--config", kPaperScenarioFile, "--steps", "10", "--out", dir_.string(), "--quiet"});
   std::ostringstream out;
   ASSERT_EQ(RunSim(options_, out), cli::kExitOk);
   EXPECT_NE(out.str().find("scenario paper_switching_tau2: N = 4, sigma = 0.2 s, tau_m = 2"),
@@ -121,7 +123,7 @@ TEST_F(SimCommandTest, OutWritesTheCsvsAndTheSummary) {
 }
 
 TEST_F(SimCommandTest, UnstableGainsExit3UnlessForced) {
-  std::ifstream in(kPaperConfig);
+  std::ifstream in(kPaperScenarioFile);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   text.replace(text.find("k2: 0.13"), 8, "k2: 3.0");
   fs::create_directories(dir_);
@@ -167,7 +169,7 @@ TEST_F(SimCommandTest, ForceSkipsTheGainCheckEntirely) {
 }
 
 TEST_F(SimCommandTest, StepsMustBePositiveAndConfigIsRequired) {
-  EXPECT_THROW(Parse({"--config", kPaperConfig, "--steps", "0"}), CLI::ValidationError);
+  EXPECT_THROW(Parse({"--config", kPaperScenarioFile, "--steps", "0"}), CLI::ValidationError);
   CLI::App app{"test", "skein-sim"};
   SimOptions o;
   AddSimOptions(app, &o);
@@ -185,10 +187,11 @@ TEST(SimRunMainTest, ExitCodes) {
                         [&] { return RunSim(o, out); });
   };
   EXPECT_EQ(run({"skein-sim", "--help"}), cli::kExitOk);
-  EXPECT_EQ(run({"skein-sim", "--config", kPaperConfig.c_str(), "--steps", "0"}), cli::kExitUsage);
+  EXPECT_EQ(run({"skein-sim", "--config", kPaperScenarioFile.c_str(), "--steps", "0"}),
+            cli::kExitUsage);
   EXPECT_EQ(run({"skein-sim", "--config", SKEIN_CONFIG_DIR "/../tests/data/bad_sigma.yaml"}),
             cli::kExitUsage);
-  EXPECT_EQ(run({"skein-sim", "--config", kPaperConfig.c_str(), "--steps", "20", "--quiet"}),
+  EXPECT_EQ(run({"skein-sim", "--config", kPaperScenarioFile.c_str(), "--steps", "20", "--quiet"}),
             cli::kExitOk);
 }
 

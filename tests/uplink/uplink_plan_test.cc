@@ -15,7 +15,7 @@
 namespace skein::ground {
 namespace {
 
-const std::string kScenario = testing_support::CircleScenario(0.0, 300);
+const std::string kPlanScenario = testing_support::CircleScenario(0.0, 300);
 
 config::Fleet Fleet4(double scale) {
   config::Fleet f;
@@ -52,7 +52,7 @@ void PlaceBelowStarts(const core::SwarmSpec& spec, config::Fleet* fleet) {
 }
 
 TEST(UplinkPlan, FollowsTakeOffGoToAndThePredictedSwarmInTheRoom) {
-  const core::SwarmSpec spec = config::ParseSwarmSpec(kScenario, "s.yaml");
+  const core::SwarmSpec spec = config::ParseSwarmSpec(kPlanScenario, "s.yaml");
   config::Fleet fleet = Fleet4(0.3);
   PlaceBelowStarts(spec, &fleet);
   const UplinkPlan plan = PlanUplink(spec, fleet);
@@ -94,7 +94,7 @@ TEST(UplinkPlan, FollowsTakeOffGoToAndThePredictedSwarmInTheRoom) {
 }
 
 TEST(UplinkPlan, RefusesAPlanThatLeavesTheRoomOrBringsUavsTooClose) {
-  const core::SwarmSpec spec = config::ParseSwarmSpec(kScenario, "s.yaml");
+  const core::SwarmSpec spec = config::ParseSwarmSpec(kPlanScenario, "s.yaml");
   // At the paper's 1/20 the 1 m circle is 5 cm across: UAVs would touch.
   config::Fleet fleet = Fleet4(0.05);
   PlaceBelowStarts(spec, &fleet);

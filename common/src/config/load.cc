@@ -16,6 +16,7 @@
 
 #include "skein/core/deployment_plan.h"
 #include "skein/core/topology_generator.h"
+#include "skein/core/vec3.h"
 #include "yaml_reader.h"
 
 namespace skein::config {
@@ -50,6 +51,7 @@ ConfigError::ConfigError(std::string source, int line, int column, std::string k
 
 namespace {
 
+using core::Norm;
 using core::Vec3;
 using internal::Describe;
 using internal::FormatDouble;
@@ -63,8 +65,6 @@ const std::string kPositionLimit = "positions are limited to " +
                                    " m per component, config/README.md";
 const std::string kSpeedLimit =
     "velocities are limited to " + FormatDouble(core::kMaxSpeedMps) + " m/s, config/README.md";
-
-double Norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 /// Walks the YAML tree and fills a SwarmSpec; every failure throws ConfigError.
 class Parser : private internal::Reader {

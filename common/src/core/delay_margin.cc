@@ -5,6 +5,7 @@
 #include <complex>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <optional>
 #include <set>
@@ -20,7 +21,6 @@ namespace {
 
 using Complex = std::complex<double>;
 
-constexpr double kTwoPi = 6.283185307179586476925286766559;
 // The Schur–Cohn certificate is used only up to this characteristic-polynomial degree; beyond it
 // the coefficients (which grow like binomials) lose too much accuracy and eigenvalues are used.
 constexpr int kFastDegreeLimit = 40;
@@ -376,7 +376,7 @@ class Evaluator {
     std::vector<Complex>& w = twiddles_[m];
     if (w.empty()) {
       w.resize(m);
-      for (int k = 0; k < m; ++k) w[k] = std::polar(1.0, kTwoPi * k / m);
+      for (int k = 0; k < m; ++k) w[k] = std::polar(1.0, 2.0 * std::numbers::pi * k / m);
     }
     return w;
   }

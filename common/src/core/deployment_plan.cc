@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "skein/core/motion_profile.h"
+#include "skein/core/vec3.h"
 
 namespace skein::core {
 namespace {
@@ -18,11 +19,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // A duration within this relative margin of the shortest allowed one is accepted (rounding).
 constexpr double kDurationTolerance = 1e-9;
-
-double Norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
-Vec3 Sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 Add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-Vec3 Scale(const Vec3& a, double k) { return {a[0] * k, a[1] * k, a[2] * k}; }
 
 std::string Num(double x) {
   char buf[32];

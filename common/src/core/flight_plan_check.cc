@@ -9,15 +9,12 @@
 #include <tuple>
 
 #include "skein/core/reference.h"
+#include "skein/core/vec3.h"
 
 namespace skein::core {
 namespace {
 
 using Kind = FlightViolation::Kind;
-
-Vec3 Sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double Dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double Norm(const Vec3& v) { return std::sqrt(Dot(v, v)); }
 
 std::string Format(const char* fmt, auto... args) {
   char buf[256];

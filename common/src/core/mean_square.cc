@@ -97,10 +97,6 @@ MeanSquareRadius Radius(const std::function<void(const Eigen::VectorXd&, Eigen::
   return r;
 }
 
-bool SameLaw(const DelaySpec& a, const DelaySpec& b) {
-  return a.kind == b.kind && (a.kind == DelaySpec::Kind::kUniform || a.steps == b.steps);
-}
-
 // Graph automorphisms that also map every delay law onto an equal one.
 std::vector<std::vector<int>> LawPreservingAutomorphisms(const Topology& topology,
                                                          const DelayModel& delays) {
@@ -114,13 +110,14 @@ std::vector<std::vector<int>> LawPreservingAutomorphisms(const Topology& topolog
   for (const std::vector<int>& perm : CalcGraphAutomorphisms(topology)) {
     bool ok = true;
     for (int i = 0; i < n && ok; ++i)
-      ok = SameLaw(delays.internal_law(i), delays.internal_law(perm[i]));
+      ok = SameDelayLaw(delays.internal_law(i), delays.internal_law(perm[i]));
     for (int e = 0; e < topology.num_edges() && ok; ++e) {
       const Edge& ed = topology.edges()[e];
       for (const auto& [from, to] : {std::pair{ed.i, ed.j}, std::pair{ed.j, ed.i}}) {
         const int pf = perm[from], pt = perm[to];
-        ok = ok && SameLaw(delays.channel_law(Topology::ChannelId(e, from, to)),
-                           delays.channel_law(Topology::ChannelId(edge_of[pf * n + pt], pf, pt)));
+        ok = ok &&
+             SameDelayLaw(delays.channel_law(Topology::ChannelId(e, from, to)),
+                          delays.channel_law(Topology::ChannelId(edge_of[pf * n + pt], pf, pt)));
       }
     }
     if (ok) out.push_back(perm);

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <numbers>
 #include <stdexcept>
 #include <vector>
 
@@ -13,11 +14,6 @@ namespace skein::core {
 namespace {
 
 using Complex = std::complex<double>;
-constexpr double kTwoPi = 6.283185307179586476925286766559;
-
-bool SameLaw(const DelaySpec& a, const DelaySpec& b) {
-  return a.kind == b.kind && (a.kind == DelaySpec::Kind::kUniform || a.steps == b.steps);
-}
 
 // A delay variable of row k: its link part X (internal: -(1 + d_k), channel: w_e), the source
 // agent j (as an offset from k, not reduced mod N) and the links X depends on (ids mod N: link
@@ -97,10 +93,10 @@ bool IsSymmetricRing(const Topology& topology, const DelayModel& delays) {
     if (!((a == next && b == prev) || (a == prev && b == next))) return false;
   }
   for (int i = 1; i < n; ++i) {
-    if (!SameLaw(delays.internal_law(i), delays.internal_law(0))) return false;
+    if (!SameDelayLaw(delays.internal_law(i), delays.internal_law(0))) return false;
   }
   for (int c = 1; c < 2 * n; ++c) {
-    if (!SameLaw(delays.channel_law(c), delays.channel_law(0))) return false;
+    if (!SameDelayLaw(delays.channel_law(c), delays.channel_law(0))) return false;
   }
   return true;
 }
@@ -167,7 +163,7 @@ RingMeanSquareRadius CalcRingMeanSquareRadius(const Topology& topology, const Ga
   std::vector<Mode> modes;
   const int half = n / 2;
   for (int s = 0; s <= half; ++s) {
-    const double phi = kTwoPi * s / n;
+    const double phi = 2.0 * std::numbers::pi * s / n;
     const double cphi = std::cos(phi);
     Eigen::MatrixXd a = Eigen::MatrixXd::Zero(big_l, big_l);
     a(0, 0) = 2.0;

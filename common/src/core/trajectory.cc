@@ -4,12 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "skein/core/vec3.h"
+
 namespace skein::core {
-namespace {
-
-double Norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
-
-}  // namespace
 
 Trajectory::Trajectory(const TrajectorySpec& spec, double sigma_s)
     : start_(spec.start), target_(spec.target), sigma_s_(sigma_s), profile_(spec.profile) {

@@ -1,8 +1,10 @@
 #pragma once
 // Little-endian helpers shared by the TOC, log, param and link-service codecs (private).
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -10,6 +12,18 @@
 #include "skein/crtp/packet.h"
 
 namespace skein::crtp::internal {
+
+/// value as the integer type T: truncated toward zero, clamped to T's range, NaN as 0 (the
+/// firmware's casts are undefined outside the range; this picks the nearest end).
+template <class T>
+T Saturate(double value) {
+  if (std::isnan(value)) return T{0};
+  const double lo = static_cast<double>(std::numeric_limits<T>::lowest());
+  const double hi = static_cast<double>(std::numeric_limits<T>::max());
+  if (value <= lo) return std::numeric_limits<T>::lowest();
+  if (value >= hi) return std::numeric_limits<T>::max();
+  return static_cast<T>(std::trunc(value));
+}
 
 inline void PutU16(std::vector<std::uint8_t>& out, std::uint16_t v) {
   out.push_back(static_cast<std::uint8_t>(v & 0xFF));

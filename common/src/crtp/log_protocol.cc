@@ -54,14 +54,6 @@ float HalfToFloat(std::uint16_t half) {
 }
 
 template <class T>
-T Saturate(double value) {
-  if (std::isnan(value)) return T{0};
-  const double lo = static_cast<double>(std::numeric_limits<T>::min());
-  const double hi = static_cast<double>(std::numeric_limits<T>::max());
-  return static_cast<T>(std::trunc(std::fmin(std::fmax(value, lo), hi)));
-}
-
-template <class T>
 void PutLe(T value, std::vector<std::uint8_t>* out) {
   std::uint8_t bytes[sizeof(T)];
   std::memcpy(bytes, &value, sizeof(T));  // the host is little-endian (x86-64, ARM)
@@ -118,17 +110,17 @@ std::size_t LogTypeSize(LogType type) {
 void AppendLogValue(LogType type, double value, std::vector<std::uint8_t>* out) {
   switch (type) {
     case LogType::kUint8:
-      return PutLe(Saturate<std::uint8_t>(value), out);
+      return PutLe(internal::Saturate<std::uint8_t>(value), out);
     case LogType::kUint16:
-      return PutLe(Saturate<std::uint16_t>(value), out);
+      return PutLe(internal::Saturate<std::uint16_t>(value), out);
     case LogType::kUint32:
-      return PutLe(Saturate<std::uint32_t>(value), out);
+      return PutLe(internal::Saturate<std::uint32_t>(value), out);
     case LogType::kInt8:
-      return PutLe(Saturate<std::int8_t>(value), out);
+      return PutLe(internal::Saturate<std::int8_t>(value), out);
     case LogType::kInt16:
-      return PutLe(Saturate<std::int16_t>(value), out);
+      return PutLe(internal::Saturate<std::int16_t>(value), out);
     case LogType::kInt32:
-      return PutLe(Saturate<std::int32_t>(value), out);
+      return PutLe(internal::Saturate<std::int32_t>(value), out);
     case LogType::kFloat:
       return PutLe(static_cast<float>(value), out);
     case LogType::kFp16:

@@ -19,16 +19,6 @@ std::vector<std::uint8_t> Bytes(T value) {
 }
 
 template <class T>
-T Saturate(double value) {
-  if (std::isnan(value)) return T{0};
-  const double lo = static_cast<double>(std::numeric_limits<T>::lowest());
-  const double hi = static_cast<double>(std::numeric_limits<T>::max());
-  if (value <= lo) return std::numeric_limits<T>::lowest();
-  if (value >= hi) return std::numeric_limits<T>::max();
-  return static_cast<T>(std::trunc(value));
-}
-
-template <class T>
 double Read(std::span<const std::uint8_t> bytes) {
   T value;
   std::memcpy(&value, bytes.data(), sizeof(T));
@@ -63,21 +53,21 @@ std::size_t ParamTypeSize(ParamType type) {
 std::vector<std::uint8_t> EncodeParamValue(ParamType type, double value) {
   switch (type) {
     case ParamType::kInt8:
-      return Bytes(Saturate<std::int8_t>(value));
+      return Bytes(internal::Saturate<std::int8_t>(value));
     case ParamType::kInt16:
-      return Bytes(Saturate<std::int16_t>(value));
+      return Bytes(internal::Saturate<std::int16_t>(value));
     case ParamType::kInt32:
-      return Bytes(Saturate<std::int32_t>(value));
+      return Bytes(internal::Saturate<std::int32_t>(value));
     case ParamType::kInt64:
-      return Bytes(Saturate<std::int64_t>(value));
+      return Bytes(internal::Saturate<std::int64_t>(value));
     case ParamType::kUint8:
-      return Bytes(Saturate<std::uint8_t>(value));
+      return Bytes(internal::Saturate<std::uint8_t>(value));
     case ParamType::kUint16:
-      return Bytes(Saturate<std::uint16_t>(value));
+      return Bytes(internal::Saturate<std::uint16_t>(value));
     case ParamType::kUint32:
-      return Bytes(Saturate<std::uint32_t>(value));
+      return Bytes(internal::Saturate<std::uint32_t>(value));
     case ParamType::kUint64:
-      return Bytes(Saturate<std::uint64_t>(value));
+      return Bytes(internal::Saturate<std::uint64_t>(value));
     case ParamType::kFloat:
       return Bytes(static_cast<float>(value));
     case ParamType::kDouble:

@@ -13,6 +13,12 @@
 
 namespace skein::core {
 
+/// Whether two delay laws are the same random variable: both uniform on {0..tau_m}, or both the
+/// same fixed T.
+inline bool SameDelayLaw(const DelaySpec& a, const DelaySpec& b) {
+  return a.kind == b.kind && (a.kind == DelaySpec::Kind::kUniform || a.steps == b.steps);
+}
+
 /// Pure function of (seed, step, entity): any process can draw any delay in any order.
 class DelayModel {
  public:
