@@ -212,6 +212,8 @@ skein_gtest(skein_cli_tests LIBS skein_cli SOURCES tests/cli/app_test.cc
 skein_gtest(skein_dds_tests LIBS skein_dds SOURCES tests/dds/unit/dds_wiring_test.cc
   tests/dds/unit/convert_test.cc tests/dds/unit/endpoint_test.cc tests/dds/unit/mission_wait_test.cc
   tests/dds/unit/discovery_stall_test.cc)
+# The secured stall test makes its own PKI with the build's copy of skein-pki.
+target_compile_definitions(skein_dds_tests PRIVATE SKEIN_PKI_TOOL="${CMAKE_BINARY_DIR}/skein-pki")
 skein_gtest(skein_agent_tests LIBS skein_agent_lib SOURCES tests/agent/sample_acceptance_test.cc
   tests/agent/neighbour_table_test.cc tests/agent/agent_core_test.cc
   tests/agent/agent_options_test.cc

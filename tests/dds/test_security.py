@@ -22,11 +22,16 @@ START_TIMEOUT_S = 60
 HOSTILE_VERDICTS = ("spoofed", "non_finite", "unknown_id", "future")
 OFF_WARNING = "DDS SECURITY IS OFF"
 INTRUDER = "skein_intruder"
-# The impostor joins a running swarm: a run long enough (several seconds) to join it mid-way.
-IMPOSTOR_STEPS = 800
+# The impostor joins a running swarm: a run long enough to join it mid-way and be discovered. A
+# lockstep run of 800 steps lasted 4 s, and once ended before netem had discovered the impostor
+# that joined after 1 s (its secured handshake and discovery under ctest's load); 2400 last 12 s.
+IMPOSTOR_STEPS = 2400
 # The observer, started with the swarm, must finish its secured discovery of netem (the busiest
 # peer) while link samples still flow: at 200 steps it once matched netem only at the end, in CI.
 OBSERVED_STEPS = 800
+# The hostile writers start before the swarm; under load the ground station once discovered them
+# only after a 200-step run (1 s) had ended, and rejected nothing.
+HOSTILE_STEPS = 800
 JOIN_AFTER_S = 1.0
 # What Fast DDS's Access-Permissions logs (at its default level, error) when it refuses the writer.
 REFUSED = "skein_agent_2 partition not found in rule"
@@ -125,13 +130,13 @@ def test_spoof_checks_still_hold_with_security_off(swarm, build_dir, domain, tmp
         for kind, name, claim in hostile:
             peers.start(f"inject_{kind}", inject_argv(build_dir, domain, "--kind", kind, "--name", name, "--claim",
                                                       str(claim), qos=str(qos)), logs / f"inject_{kind}.log")
-        result = swarm(CONFIG, steps=STEPS, qos=str(qos))
+        result = swarm(CONFIG, steps=HOSTILE_STEPS, qos=str(qos))
     assert not [e.report() for e in peers.ends().values() if e.failed]
     verdicts = result.netem_stats["verdicts"]
     for verdict in HOSTILE_VERDICTS:
         assert verdicts[verdict] > 0, f"netem rejected and counted {verdict} samples: {verdicts}"
     assert result.ground_stats["rejected"] > 0
-    cmp = compare_with_sim(build_dir, result, CONFIG, STEPS, str(tmp_path / "sim"))
+    cmp = compare_with_sim(build_dir, result, CONFIG, HOSTILE_STEPS, str(tmp_path / "sim"))
     assert cmp.first_state_mismatch() is None
     for path in result.layout.log_files():
         assert OFF_WARNING in open(path, encoding="utf-8", errors="replace").read(), f"{path} warns"

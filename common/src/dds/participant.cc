@@ -95,8 +95,9 @@ class Participant::Listener : public fdds::DomainParticipantListener {
       std::lock_guard<std::mutex> lock(mutex_);
       const rtps::GuidPrefix_t& prefix = info.info.m_guid.guidPrefix;
       if (info.status == S::DISCOVERED_PARTICIPANT) {
-        // A discovery server has no endpoints of its own: never a stalled peer.
-        if (servers_.count(prefix) != 0) return;
+        // A discovery server has no endpoints of its own, and a peer that failed authentication
+        // never will have any for us: neither is a stalled peer.
+        if (servers_.count(prefix) != 0 || unauthorized_.count(prefix) != 0) return;
         const auto now = std::chrono::steady_clock::now();
         if (peers_.try_emplace(prefix, Peer{info.info.m_participantName.to_string(), now, false})
                 .second) {
@@ -104,6 +105,7 @@ class Participant::Listener : public fdds::DomainParticipantListener {
         }
       } else if (info.status != S::CHANGED_QOS_PARTICIPANT) {
         peers_.erase(prefix);  // removed, dropped or ignored
+        unauthorized_.erase(prefix);
       }
     } catch (...) {
       error_->Capture();
@@ -157,6 +159,7 @@ class Participant::Listener : public fdds::DomainParticipantListener {
                                    rtps::ParticipantAuthenticationInfo&& info) override {
     if (info.status != rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
     try {
+      NoteUnauthorized(info.guid.guidPrefix);
       std::ostringstream guid;
       guid << info.guid.guidPrefix;
       spdlog::warn(
@@ -216,6 +219,22 @@ class Participant::Listener : public fdds::DomainParticipantListener {
     std::chrono::steady_clock::time_point discovered;
     bool endpoint_seen;
   };
+  // Fast DDS reports a participant as discovered whether or not its authentication then fails. A
+  // new participant of ours cannot mend a peer's credentials, so such a peer is no longer one that
+  // may be stalled. Bounded: a flood of failing GUIDs evicts the oldest (which at worst can count
+  // as stalled again).
+  void NoteUnauthorized(const rtps::GuidPrefix_t& prefix) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    peers_.erase(prefix);
+    if (!unauthorized_.insert(prefix).second) return;
+    unauthorized_order_.push_back(prefix);
+    if (unauthorized_order_.size() > kMaxUnauthorized) {
+      unauthorized_.erase(unauthorized_order_.front());
+      unauthorized_order_.pop_front();
+    }
+  }
+  static constexpr std::size_t kMaxUnauthorized = 4096;
+
   // `discovered`: a new endpoint, not a change or removal of a known one.
   void SawEndpointOf(const rtps::GuidPrefix_t& prefix, bool discovered) {
     if (discovered) last_progress_ = std::chrono::steady_clock::now();
@@ -238,6 +257,8 @@ class Participant::Listener : public fdds::DomainParticipantListener {
   std::map<rtps::GUID_t, const std::string*> identities_;
   std::map<rtps::GuidPrefix_t, Peer> peers_;
   std::set<rtps::GuidPrefix_t> servers_;
+  std::set<rtps::GuidPrefix_t> unauthorized_;          // failed authentication (NoteUnauthorized)
+  std::deque<rtps::GuidPrefix_t> unauthorized_order_;  // the same, oldest first
   std::chrono::steady_clock::time_point last_progress_{};  // newest peer or endpoint discovered
 };
 

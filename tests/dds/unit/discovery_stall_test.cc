@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -69,6 +70,32 @@ TEST(DiscoveryStallTest, NoPeerIsStalledWhileDiscoveryStillFindsNewEndpoints) {
   // Once discovery has been quiet for the window, the peer without endpoints is stalled.
   EXPECT_TRUE(WaitUntil([&] { return Has(watcher.StalledPeers(2s), "skein_agent_3"); }));
   EXPECT_FALSE(Has(watcher.StalledPeers(2s), "skein_agent_5")) << "it has endpoints";
+}
+
+// Secured: Fast DDS reports a participant without credentials as discovered, and then its
+// authentication fails. Recreating our participant cannot give it credentials, so it is never a
+// stalled peer: otherwise any unauthenticated participant in the domain would make every secured
+// process rebuild its participant, and the swarm fall apart (an agent gives up on a netem that is
+// away for 8 s).
+TEST(DiscoveryStallTest, APeerThatFailsAuthenticationIsNeverStalled) {
+  const std::string pki = ::testing::TempDir() + "skein_stall_test_pki";
+  const std::string make_pki =
+      std::string(SKEIN_PKI_TOOL) + " --dir '" + pki + "' --agents 1 --quiet";
+  ASSERT_EQ(std::system(make_pki.c_str()), 0) << make_pki;
+  config::DdsSettings secured = TestSettings(134);
+  secured.security.enabled = true;
+  secured.security.pki_dir = pki;
+  Participant watcher(secured, kGroundParticipantName);
+  Participant intruder(TestSettings(134), AgentParticipantName(2));  // no credentials at all
+  // The control: a peer with credentials and no endpoints is stalled, so the check can see one.
+  Participant quiet(secured, kNetemParticipantName);
+  ASSERT_TRUE(WaitUntil([&] { return Has(watcher.StalledPeers(0s), kNetemParticipantName); }));
+  const auto until = std::chrono::steady_clock::now() + 3s;
+  while (std::chrono::steady_clock::now() < until) {
+    ASSERT_FALSE(Has(watcher.StalledPeers(0s), AgentParticipantName(2)))
+        << "a peer without credentials counted as stalled";
+    std::this_thread::sleep_for(50ms);
+  }
 }
 
 TEST(DiscoveryStallTest, APeerThatLeavesIsNoLongerStalled) {
