@@ -63,7 +63,7 @@ mkdir -p "$out_dir"
 if has_part sim; then
 echo "== skein: $bench"
 "${pin[@]}" "$bench" \
-  --benchmark_filter='^(BM_SimulatorStep_|BM_SimulatorStepThreads2_|BM_EnsembleStep_|BM_LyapunovMonteCarlo)' \
+  --benchmark_filter='^(BM_SimulatorStep_|BM_SimulatorStepThreads2_|BM_EnsembleStep_|BM_LyapunovMonteCarlo|BM_LyapunovOnEnsemble)' \
   --benchmark_repetitions="$reps" \
   --benchmark_format=console --benchmark_out="$out_dir/skein-bench.json" \
   --benchmark_out_format=json

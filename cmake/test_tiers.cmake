@@ -12,19 +12,22 @@ set(SKEIN_SLOW_TESTS dds.uplink dds.restart dds.netem_faults dds.lockstep_abort 
 # the C++ of these is under the sanitizers through the unit tests, and under ASan each flies for
 # minutes (`ctest --test-dir build-asan -L nosan` runs them there).
 set(SKEIN_REALTIME_ONLY_UNSANITIZED dds.realtime dds.stale_and_dead dds.control_plane dds.security)
+# Label nosan too: tests in which no C++ of ours runs (the Python launcher against fake processes,
+# the PKI script), so a sanitized build has nothing to check there; about 100 s of the asan stage.
+set(SKEIN_NO_CXX_TESTS launcher.unit security.pki)
 
 foreach(t IN LISTS SKEIN_SLOW_TESTS)
   if(TEST ${t})
     set_property(TEST ${t} APPEND PROPERTY LABELS slow)
   endif()
 endforeach()
-foreach(t IN LISTS SKEIN_REALTIME_ONLY_UNSANITIZED)
+foreach(t IN LISTS SKEIN_REALTIME_ONLY_UNSANITIZED SKEIN_NO_CXX_TESTS)
   set_property(TEST ${t} APPEND PROPERTY LABELS nosan)
 endforeach()
-# Run alone: Fast DDS 2.9's secured discovery between the test's own peers (an observer and two
-# unauthenticated intruders started with the swarm) fails under a second test's load. With two
-# busy loops beside it, 3 of 6 runs failed here (with and without the participant-id reservation);
-# alone, 8 of 9 passed (the other: netem waiting for an agent's endpoints, now recovered).
+# Run alone: its swarms share the machine with peers that fail authentication and with an
+# impostor that joins mid-run. Its failures under load (3 of 6 runs with two busy loops) were
+# netem rebuilding its participant for those peers, and runs too short for a joining peer to be
+# discovered; both are mended (7 of 7 loaded runs passed), and it still runs alone to be safe.
 if(TEST dds.security)
   set_tests_properties(dds.security PROPERTIES RUN_SERIAL TRUE)
 endif()

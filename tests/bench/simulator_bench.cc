@@ -176,5 +176,42 @@ BENCHMARK(BM_LyapunovMonteCarlo)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
+// The same 8 runs x 5000 steps stepped by EnsembleSimulator instead, on one thread: the paper's
+// swarm with zero references (offsets formation at the origin, no deployment), so that its states
+// are the error system's, three axes at once, and each step's squared norm is summed as the
+// estimate needs. A lower bound on that path's cost (it leaves out the renormalisation), against
+// BM_LyapunovMonteCarlo/threads:1 in the same run; it is why EstimateLyapunovExponent keeps its
+// matrix-free products (README, Benchmarks). Items are run-steps; one thread.
+void BM_LyapunovOnEnsemble(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  SwarmSpec spec = MakeSpec(4, Graph::kRing);
+  spec.formation.kind = FormationSpec::Kind::kOffsets;
+  spec.formation.offsets.assign(4, Vec3{0.0, 0.0, 0.0});
+  spec.initial.velocity_range_mps = 1.0;
+  std::vector<std::uint64_t> seeds;
+  for (int r = 0; r < 8; ++r) seeds.push_back(spec.seed + static_cast<std::uint64_t>(r));
+  for (auto _ : state) {
+    EnsembleSimulator ensemble(spec, seeds, {.threads = threads});
+    double log_norms = 0.0;
+    for (int t = 0; t < 5000; ++t) {
+      for (const StepView& v : ensemble.Step()) {
+        double squared = 0.0;
+        for (const AgentState& a : v.states) {
+          for (int k = 0; k < 3; ++k) squared += a.pos[k] * a.pos[k] + a.vel[k] * a.vel[k];
+        }
+        log_norms += std::log(squared);
+      }
+    }
+    benchmark::DoNotOptimize(log_norms);
+  }
+  state.SetItemsProcessed(state.iterations() * 8 * 5000);
+  state.counters["threads"] = threads;
+}
+BENCHMARK(BM_LyapunovOnEnsemble)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace skein::core

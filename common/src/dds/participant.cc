@@ -104,8 +104,9 @@ class Participant::Listener : public fdds::DomainParticipantListener {
           last_progress_ = now;
         }
       } else if (info.status != S::CHANGED_QOS_PARTICIPANT) {
-        peers_.erase(prefix);  // removed, dropped or ignored
-        unauthorized_.erase(prefix);
+        // Removed, dropped or ignored. A prefix that failed authentication stays noted: Fast DDS
+        // may report it again, and prefixes are not reused.
+        peers_.erase(prefix);
       }
     } catch (...) {
       error_->Capture();
