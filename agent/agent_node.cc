@@ -1,5 +1,6 @@
 #include "agent/agent_node.h"
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <stdexcept>
@@ -149,10 +150,12 @@ class AgentNode::Impl {
     bool netem_finished = false;
     std::int64_t last_republish = cli::NowMonotonicNs();
     // Without netem, the clock, nothing moves: give up rather than wait forever.
-    dds::LockstepWatch watch(
-        cli::SecondsToNs(opt_.netem_timeout_s.value_or(
-            dds::DefaultNetemTimeoutS(participant_.settings().lease_duration_s))),
-        cli::NowMonotonicNs());
+    // Until netem is first matched it is still start-up: allow the mission timeout, so that netem's
+    // recovery of a stalled discovery with this agent (10 s, then a new participant) can finish.
+    const double netem_timeout_s = opt_.netem_timeout_s.value_or(
+        dds::DefaultNetemTimeoutS(participant_.settings().lease_duration_s));
+    dds::LockstepWatch watch(cli::SecondsToNs(netem_timeout_s), cli::NowMonotonicNs(),
+                             cli::SecondsToNs(std::max(netem_timeout_s, opt_.mission_timeout_s)));
     const auto take_clock = [&] {
       clock_in_->TakeEach([&](const dds::Received<msg::ClockTick>& c) {
         dds::ClockTickReport t = dds::FromMsg(c.data);

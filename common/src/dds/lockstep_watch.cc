@@ -8,8 +8,11 @@ namespace skein::dds {
 
 double DefaultNetemTimeoutS(double lease_s) { return lease_s + kNetemTimeoutMarginS; }
 
-LockstepWatch::LockstepWatch(std::int64_t timeout_ns, std::int64_t now_ns)
-    : timeout_ns_(timeout_ns), last_heard_ns_(now_ns) {}
+LockstepWatch::LockstepWatch(std::int64_t timeout_ns, std::int64_t now_ns,
+                             std::int64_t first_match_timeout_ns)
+    : timeout_ns_(timeout_ns),
+      first_match_timeout_ns_(first_match_timeout_ns > 0 ? first_match_timeout_ns : timeout_ns),
+      last_heard_ns_(now_ns) {}
 
 bool LockstepWatch::OnTick(std::string_view writer, const ClockTickReport& tick,
                            std::int64_t now_ns) {
@@ -26,13 +29,23 @@ bool LockstepWatch::OnTick(std::string_view writer, const ClockTickReport& tick,
 }
 
 void LockstepWatch::OnMatched(int matched_writers, std::int64_t now_ns) {
+  if (matched_writers > 0) matched_once_ = true;
   if (!ticked_ && matched_writers > 0) last_heard_ns_ = now_ns;
 }
 
 std::optional<WatchEnd> LockstepWatch::Check(std::int64_t now_ns) {
-  if (!end_ && !finished_ && now_ns - last_heard_ns_ > timeout_ns_) {
+  const bool never_matched = !ticked_ && !matched_once_;
+  const std::int64_t limit_ns = never_matched ? first_match_timeout_ns_ : timeout_ns_;
+  if (!end_ && !finished_ && now_ns - last_heard_ns_ > limit_ns) {
     end_ = WatchEnd::kNetemLost;
     const double silent_s = static_cast<double>(now_ns - last_heard_ns_) / 1e9;
+    if (never_matched) {
+      reason_ = fmt::format(
+          "netem (the lockstep clock) was never matched in {:.1f} s after the mission "
+          "(start-up limit {:.1f} s)",
+          silent_s, static_cast<double>(limit_ns) / 1e9);
+      return end_;
+    }
     reason_ = ticked_ ? fmt::format(
                             "netem (the lockstep clock) is gone: no clock tick for {:.1f} s "
                             "after step {} (--netem-timeout {:.1f} s)",

@@ -60,6 +60,23 @@ TEST(LockstepWatchTest, BeforeTheFirstTickAMatchedNetemIsAlive) {
   EXPECT_NE(w.reason().find("no clock tick yet"), std::string::npos) << w.reason();
 }
 
+// A netem not matched yet after the mission may be in a stalled secured discovery that its
+// recovery mends after 10 s: the start-up limit applies then, and the netem timeout once it has
+// been matched (an agent that gave up after 8 s once failed dds.security in CI).
+TEST(LockstepWatchTest, UntilNetemIsFirstMatchedTheStartUpLimitApplies) {
+  LockstepWatch w(8 * kS, 0, 60 * kS);
+  EXPECT_FALSE(w.Check(59 * kS));
+  w.OnMatched(1, 59 * kS);
+  w.OnMatched(0, 60 * kS);  // matched once, then gone: the netem timeout from now on
+  EXPECT_FALSE(w.Check(67 * kS));
+  ASSERT_TRUE(w.Check(67 * kS + 1));
+  EXPECT_NE(w.reason().find("no clock tick yet"), std::string::npos) << w.reason();
+  LockstepWatch never(8 * kS, 0, 60 * kS);
+  EXPECT_FALSE(never.Check(60 * kS));
+  ASSERT_TRUE(never.Check(60 * kS + 1));
+  EXPECT_NE(never.reason().find("never matched"), std::string::npos) << never.reason();
+}
+
 TEST(LockstepWatchTest, AnAbortReasonEndsItAtOnce) {
   LockstepWatch w(8 * kS, 0);
   w.OnTick(dds::kNetemParticipantName, Tick(41), kS);

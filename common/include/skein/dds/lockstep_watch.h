@@ -30,8 +30,12 @@ enum class WatchEnd {
 class LockstepWatch {
  public:
   /// @param timeout_ns how long netem may show no sign of life. @param now_ns monotonic start
-  /// (the mission is known): netem counts as heard then.
-  LockstepWatch(std::int64_t timeout_ns, std::int64_t now_ns);
+  /// (the mission is known): netem counts as heard then. @param first_match_timeout_ns how long
+  /// netem may stay unmatched before it is first matched (0: timeout_ns): still start-up, when a
+  /// stalled secured discovery between this process and netem takes netem's recovery (10 s of no
+  /// progress, then a new participant) longer than the netem timeout.
+  LockstepWatch(std::int64_t timeout_ns, std::int64_t now_ns,
+                std::int64_t first_match_timeout_ns = 0);
 
   /// A clock tick as received; ticks from any writer but netem are ignored (@returns false).
   bool OnTick(std::string_view writer, const ClockTickReport& tick, std::int64_t now_ns);
@@ -50,7 +54,9 @@ class LockstepWatch {
 
  private:
   std::int64_t timeout_ns_;
+  std::int64_t first_match_timeout_ns_;
   std::int64_t last_heard_ns_;
+  bool matched_once_ = false;
   std::int64_t last_step_ = -1;
   bool ticked_ = false;
   bool finished_ = false;
