@@ -10,12 +10,13 @@
 #include "skein/crtp/log_protocol.h"
 #include "skein/crtp/param_protocol.h"
 #include "skein/crtp/toc.h"
+#include "tests/crtp/wire_hex.h"
 
 namespace skein::crtp {
 namespace {
 
 std::string Hex(const Packet& p) { return ToHex(p.ToWire()); }
-Packet FromHexWire(const std::string& hex) { return Packet::FromWire(FromHex(hex)); }
+using testing::Wire;
 
 // h = (port << 4) | 0x0C | channel (crtpstack.py).
 TEST(LinkServiceTest, RequestsMatchCflib) {
@@ -23,9 +24,9 @@ TEST(LinkServiceTest, RequestsMatchCflib) {
   EXPECT_EQ(Hex(EncodeLinkSourceRequest()), "FD00");
   // bytes([h(13,1)]) + struct.pack('<B', 0)
   EXPECT_EQ(Hex(EncodeVersionRequest(VersionCommand::kGetProtocol)), "DD00");
-  EXPECT_EQ(DecodeVersionRequest(FromHexWire("DD00")), VersionCommand::kGetProtocol);
-  EXPECT_FALSE(DecodeVersionRequest(FromHexWire("DD")).has_value());
-  EXPECT_FALSE(DecodeVersionRequest(FromHexWire("DC00")).has_value());
+  EXPECT_EQ(DecodeVersionRequest(Wire("DD00")), VersionCommand::kGetProtocol);
+  EXPECT_FALSE(DecodeVersionRequest(Wire("DD")).has_value());
+  EXPECT_FALSE(DecodeVersionRequest(Wire("DC00")).has_value());
 }
 
 TEST(LinkServiceTest, RepliesMatchFirmware) {
@@ -33,11 +34,11 @@ TEST(LinkServiceTest, RepliesMatchFirmware) {
   EXPECT_EQ(Hex(EncodeLinkSourceReply()),
             "FD4269746372617A65204372617A79666C6965000000000000000000000000");
   EXPECT_TRUE(IsCrazyflieSourceReply(EncodeLinkSourceReply()));
-  EXPECT_FALSE(IsCrazyflieSourceReply(FromHexWire("FD00")));
+  EXPECT_FALSE(IsCrazyflieSourceReply(Wire("FD00")));
   // bytes([h(13,1)]) + struct.pack('<Bi', 0, 12)
   EXPECT_EQ(Hex(EncodeProtocolVersionReply()), "DD000C000000");
-  EXPECT_EQ(DecodeProtocolVersionReply(FromHexWire("DD000C000000")), 12);
-  EXPECT_THROW(DecodeProtocolVersionReply(FromHexWire("DD000C")), MalformedPacket);
+  EXPECT_EQ(DecodeProtocolVersionReply(Wire("DD000C000000")), 12);
+  EXPECT_THROW(DecodeProtocolVersionReply(Wire("DD000C")), MalformedPacket);
 }
 
 TEST(TocTest, RequestsMatchCflib) {
@@ -45,25 +46,25 @@ TEST(TocTest, RequestsMatchCflib) {
   EXPECT_EQ(Hex(EncodeTocInfoRequest(Port::kLog)), "5C03");
   // bytes([h(5,0)]) + bytes((2, idx & 0xff, (idx >> 8) & 0xff)), idx = 0x0102
   EXPECT_EQ(Hex(EncodeTocItemRequest(Port::kLog, 0x0102)), "5C020201");
-  const auto item = DecodeTocRequest(FromHexWire("2C020201"));
+  const auto item = DecodeTocRequest(Wire("2C020201"));
   EXPECT_EQ(item.command, TocCommand::kItemV2);
   EXPECT_EQ(item.index, 0x0102);
-  EXPECT_EQ(DecodeTocRequest(FromHexWire("5C03")).command, TocCommand::kInfoV2);
+  EXPECT_EQ(DecodeTocRequest(Wire("5C03")).command, TocCommand::kInfoV2);
 }
 
 TEST(TocTest, MalformedRequestsThrow) {
-  EXPECT_THROW(DecodeTocRequest(FromHexWire("5C")), MalformedPacket);      // empty
-  EXPECT_THROW(DecodeTocRequest(FromHexWire("5C0202")), MalformedPacket);  // truncated index
-  EXPECT_THROW(DecodeTocRequest(FromHexWire("5C01")), MalformedPacket);    // v1 info
-  EXPECT_THROW(DecodeTocRequest(FromHexWire("5D03")), MalformedPacket);    // wrong channel
-  EXPECT_THROW(DecodeTocRequest(FromHexWire("4C03")), MalformedPacket);    // wrong port
+  EXPECT_THROW(DecodeTocRequest(Wire("5C")), MalformedPacket);      // empty
+  EXPECT_THROW(DecodeTocRequest(Wire("5C0202")), MalformedPacket);  // truncated index
+  EXPECT_THROW(DecodeTocRequest(Wire("5C01")), MalformedPacket);    // v1 info
+  EXPECT_THROW(DecodeTocRequest(Wire("5D03")), MalformedPacket);    // wrong channel
+  EXPECT_THROW(DecodeTocRequest(Wire("4C03")), MalformedPacket);    // wrong port
 }
 
 TEST(TocTest, RepliesMatchCflibLayout) {
   // bytes([h(5,0)]) + bytes([3]) + struct.pack('<HI', 3, 0xDEADBEEF) + bytes([16, 128])
   const std::uint8_t extra[] = {16, 128};
   EXPECT_EQ(Hex(EncodeTocInfoReply(Port::kLog, {3, 0xDEADBEEF}, extra)), "5C030300EFBEADDE1080");
-  const auto info = DecodeTocInfoReply(FromHexWire("5C030300EFBEADDE1080"));
+  const auto info = DecodeTocInfoReply(Wire("5C030300EFBEADDE1080"));
   EXPECT_EQ(info.count, 3);
   EXPECT_EQ(info.crc, 0xDEADBEEFu);
   // bytes([h(5,0)]) + bytes([2]) + struct.pack('<H', 5) + bytes([7]) + b'stateEstimate\0x\0'
@@ -71,7 +72,7 @@ TEST(TocTest, RepliesMatchCflibLayout) {
   EXPECT_EQ(Hex(EncodeTocItemReply(Port::kLog, 5, x)),
             "5C020500077374617465457374696D617465007800");
   const auto [index, decoded] =
-      DecodeTocItemReply(FromHexWire("5C020500077374617465457374696D617465007800"));
+      DecodeTocItemReply(Wire("5C020500077374617465457374696D617465007800"));
   EXPECT_EQ(index, 5);
   EXPECT_EQ(decoded, x);
   EXPECT_EQ(Hex(EncodeTocItemNotFound(Port::kParam)), "2C02");
@@ -109,7 +110,7 @@ TEST(LogProtocolTest, ControlRequestsMatchCflib) {
   // bytes([h(5,1)]) + bytes((6, 1, 7 | (7 << 4), 0, 0, 7 | (7 << 4), 1, 0))
   const LogBlockVariable vars[] = {{0x77, 0}, {0x77, 1}};
   EXPECT_EQ(Hex(EncodeLogCreateBlockV2(1, vars)), "5D0601770000770100");
-  const auto create = DecodeLogControlRequest(FromHexWire("5D0601770000770100"));
+  const auto create = DecodeLogControlRequest(Wire("5D0601770000770100"));
   EXPECT_EQ(create.command, LogCommand::kCreateBlockV2);
   EXPECT_EQ(create.block_id, 1);
   ASSERT_EQ(create.variables.size(), 2u);
@@ -117,7 +118,7 @@ TEST(LogProtocolTest, ControlRequestsMatchCflib) {
   EXPECT_EQ(create.variables[1].fetch_type(), 7);
   // bytes([h(5,1)]) + bytes((3, 1, 10)): LogConfig.period = 100 ms / 10
   EXPECT_EQ(Hex(EncodeLogStartBlock(1, 10)), "5D03010A");
-  EXPECT_EQ(DecodeLogControlRequest(FromHexWire("5D03010A")).period_ms, 100);
+  EXPECT_EQ(DecodeLogControlRequest(Wire("5D03010A")).period_ms, 100);
   EXPECT_EQ(Hex(EncodeLogStopBlock(1)), "5D0401");
   EXPECT_EQ(Hex(EncodeLogDeleteBlock(1)), "5D0201");
   EXPECT_EQ(Hex(EncodeLogReset()), "5D05");
@@ -125,11 +126,11 @@ TEST(LogProtocolTest, ControlRequestsMatchCflib) {
 }
 
 TEST(LogProtocolTest, MalformedControlThrows) {
-  EXPECT_THROW(DecodeLogControlRequest(FromHexWire("5D")), MalformedPacket);
-  EXPECT_THROW(DecodeLogControlRequest(FromHexWire("5D0301")), MalformedPacket);      // no period
-  EXPECT_THROW(DecodeLogControlRequest(FromHexWire("5D06017700")), MalformedPacket);  // partial
-  EXPECT_THROW(DecodeLogControlRequest(FromHexWire("5D0001")), MalformedPacket);      // v1 create
-  EXPECT_THROW(DecodeLogControlRequest(FromHexWire("5D09")), MalformedPacket);
+  EXPECT_THROW(DecodeLogControlRequest(Wire("5D")), MalformedPacket);
+  EXPECT_THROW(DecodeLogControlRequest(Wire("5D0301")), MalformedPacket);      // no period
+  EXPECT_THROW(DecodeLogControlRequest(Wire("5D06017700")), MalformedPacket);  // partial
+  EXPECT_THROW(DecodeLogControlRequest(Wire("5D0001")), MalformedPacket);      // v1 create
+  EXPECT_THROW(DecodeLogControlRequest(Wire("5D09")), MalformedPacket);
 }
 
 TEST(LogProtocolTest, DataMatchesCflibUnpack) {
@@ -138,7 +139,7 @@ TEST(LogProtocolTest, DataMatchesCflibUnpack) {
   AppendLogValue(LogType::kFloat, 1.5, &values);
   AppendLogValue(LogType::kFloat, -2.25, &values);
   EXPECT_EQ(Hex(EncodeLogData(1, 0x123456, values)), "5E015634120000C03F000010C0");
-  const auto data = DecodeLogData(FromHexWire("5E015634120000C03F000010C0"));
+  const auto data = DecodeLogData(Wire("5E015634120000C03F000010C0"));
   EXPECT_EQ(data.block_id, 1);
   EXPECT_EQ(data.timestamp_ms, 0x123456u);
   EXPECT_DOUBLE_EQ(ReadLogValue(LogType::kFloat, data.values, 4), -2.25);
@@ -172,21 +173,21 @@ TEST(LogProtocolTest, IntegersSaturateAndTruncate) {
 TEST(ParamProtocolTest, RequestsMatchCflib) {
   // bytes([h(2,1)]) + struct.pack('<H', 0x0203)
   EXPECT_EQ(Hex(EncodeParamReadRequest(0x0203)), "2D0302");
-  EXPECT_EQ(DecodeParamReadRequest(FromHexWire("2D0302")), 0x0203);
+  EXPECT_EQ(DecodeParamReadRequest(Wire("2D0302")), 0x0203);
   // bytes([h(2,2)]) + struct.pack('<H', 0x0203) + struct.pack('<f', 0.5)
   EXPECT_EQ(Hex(EncodeParamWriteRequest(0x0203, EncodeParamValue(ParamType::kFloat, 0.5))),
             "2E03020000003F");
-  const auto write = DecodeParamWriteRequest(FromHexWire("2E03020000003F"));
+  const auto write = DecodeParamWriteRequest(Wire("2E03020000003F"));
   EXPECT_EQ(write.id, 0x0203);
   EXPECT_DOUBLE_EQ(DecodeParamValue(ParamType::kFloat, write.value), 0.5);
-  EXPECT_THROW(DecodeParamReadRequest(FromHexWire("2D03")), MalformedPacket);
-  EXPECT_THROW(DecodeParamWriteRequest(FromHexWire("2E0302")), MalformedPacket);
+  EXPECT_THROW(DecodeParamReadRequest(Wire("2D03")), MalformedPacket);
+  EXPECT_THROW(DecodeParamWriteRequest(Wire("2E0302")), MalformedPacket);
 }
 
 TEST(ParamProtocolTest, RepliesMatchFirmware) {
   // bytes([h(2,1)]) + struct.pack('<HB', 0x0203, 0) + struct.pack('<B', 2)
   EXPECT_EQ(Hex(EncodeParamReadReply({0x0203, 0, {2}})), "2D03020002");
-  const auto reply = DecodeParamReadReply(FromHexWire("2D03020002"));
+  const auto reply = DecodeParamReadReply(Wire("2D03020002"));
   EXPECT_EQ(reply.status, 0);
   EXPECT_EQ(reply.value, std::vector<std::uint8_t>{2});
   EXPECT_EQ(Hex(EncodeParamWriteNotFound(0x0203)), "2E030202");

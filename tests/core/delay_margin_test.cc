@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "graphs.h"
 #include "paper_spec.h"
 #include "skein/core/error_system.h"
 #include "skein/core/random.h"
@@ -134,11 +135,7 @@ TEST(DelayMarginTest, PerModeAndCompactPathsMatchFullPhi) {
   // K5, a 3-regular prism), the others the compact companion; all against the full Phi of Eq. 14.
   const SwarmSpec spec = testing::PaperSpec();
   std::vector<Topology> graphs;
-  for (int n = 3; n <= 10; ++n) {
-    std::vector<Edge> e;
-    for (int i = 0; i < n; ++i) e.push_back({i, (i + 1) % n});
-    graphs.emplace_back(n, e);
-  }
+  for (int n = 3; n <= 10; ++n) graphs.push_back(testing::RingTopology(n));
   graphs.emplace_back(
       5, std::vector<Edge>{
              {0, 1}, {0, 2}, {0, 3}, {0, 4}, {1, 2}, {1, 3}, {1, 4}, {2, 3}, {2, 4}, {3, 4}});
