@@ -65,6 +65,7 @@ add_library(skein_core
   common/src/core/link_relay.cc
   common/src/core/gain_gate.cc
   common/src/core/worker_pool.cc
+  common/src/core/step_kernels.cc
   common/src/core/draw_kernels.cc
   common/src/core/spectral_bound.cc
 )

@@ -204,19 +204,32 @@ INSTANTIATE_TEST_SUITE_P(
 // CalcControlInput over the alive neighbours (controller.h, as the agents call it) and StepModel.
 // The simulator shares error terms between neighbours; this one makes every term from its
 // sample, so agreement checks that sharing changed no bit. Besides the 9-agent complete graph, a
-// 600-agent random 6-regular one: neighbours far apart in index, and many steps' terms shared.
+// 600-agent random 6-regular one (neighbours far apart in index, and many steps' terms shared) and
+// a 9-agent ring with tau_m = 12, which the simulator steps with terms made per neighbour.
 TEST(SimulatorTest, EqualsAPlainStepBitForBit) {
-  for (const bool scattered : {false, true}) {
+  enum class Layout { kComplete, kScattered, kLongDelays };
+  for (const Layout layout : {Layout::kComplete, Layout::kScattered, Layout::kLongDelays}) {
     for (const bool compensated : {false, true}) {
       for (const bool ge : {false, true}) {
-        const int agents = scattered ? 600 : 9;
-        Scenario sc{
-            .name = "plain", .n = agents, .gilbert_elliott = ge, .compensated = compensated};
+        const int agents = layout == Layout::kScattered ? 600 : 9;
+        Scenario sc{.name = "plain",
+                    .n = agents,
+                    .gilbert_elliott = ge,
+                    .compensated = compensated,
+                    .t_m_s = layout == Layout::kLongDelays ? 2.4 : 0.4};
         SwarmSpec spec = MakeScenario(sc);
-        spec.edges =
-            scattered ? GenerateEdges(agents, {.kind = TopologyGeneratorSpec::Kind::kRandomRegular,
-                                               .degree = 6})
-                      : GenerateEdges(agents, {.kind = TopologyGeneratorSpec::Kind::kComplete});
+        switch (layout) {
+          case Layout::kComplete:
+            spec.edges = GenerateEdges(agents, {.kind = TopologyGeneratorSpec::Kind::kComplete});
+            break;
+          case Layout::kScattered:
+            spec.edges = GenerateEdges(
+                agents, {.kind = TopologyGeneratorSpec::Kind::kRandomRegular, .degree = 6});
+            break;
+          case Layout::kLongDelays:
+            spec.edges = GenerateEdges(agents, {.kind = TopologyGeneratorSpec::Kind::kRing});
+            break;
+        }
         const int n = spec.num_agents, tau_m = spec.tau_m();
         const Topology topo(n, spec.edges);
         NetworkProcess net(spec, topo);

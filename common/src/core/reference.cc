@@ -46,19 +46,27 @@ void ReferenceModel::FillAll(std::int64_t step, std::vector<Reference>* out) con
 namespace {
 
 // The circle without deployment trajectories, Combine() written out so that it vectorises over
-// agents: the same operations on the same operands, so the same bits.
-SKEIN_FLOAT_CLONES
-void FillCircle(const Formation& formation, bool printed, double sigma_s, const CirclePhase& now,
-                const CirclePhase& other, int begin, int end, Reference* out) {
+// agents: the same operations on the same operands (Formation::Position), so the same bits. The
+// formation's radius and phases are copied to locals and `out` is restrict so that its stores
+// cannot alias them.
+template <bool kPrinted>
+SKEIN_FLOAT_CLONES void FillCircle(double radius_m, const Vec3* __restrict phase, double sigma_s,
+                                   CirclePhase now, CirclePhase other, int begin, int end,
+                                   Reference* __restrict out) {
   for (int i = begin; i < end; ++i) {
-    const Vec3 p_now = formation.Position(i, now);
-    const Vec3 p_other = formation.Position(i, other);
-    Reference r;
-    r.pos = p_now;
-    for (int a = 0; a < 3; ++a) {
-      r.vel[a] = printed ? (p_now[a] - p_other[a]) / sigma_s : (p_other[a] - p_now[a]) / sigma_s;
-    }
-    out[i] = r;
+    const double sin_phi = phase[i][0];
+    const double cos_phi = phase[i][1];
+    const double x_now = radius_m * (now.sin_wt * cos_phi + now.cos_wt * sin_phi);
+    const double y_now = radius_m * (now.cos_wt * cos_phi - now.sin_wt * sin_phi);
+    const double x_other = radius_m * (other.sin_wt * cos_phi + other.cos_wt * sin_phi);
+    const double y_other = radius_m * (other.cos_wt * cos_phi - other.sin_wt * sin_phi);
+    Reference& r = out[i];
+    r.pos[0] = x_now;
+    r.pos[1] = y_now;
+    r.pos[2] = 0.0;
+    r.vel[0] = (kPrinted ? x_now - x_other : x_other - x_now) / sigma_s;
+    r.vel[1] = (kPrinted ? y_now - y_other : y_other - y_now) / sigma_s;
+    r.vel[2] = 0.0 / sigma_s;  // (P_z(t) - P_z(t -+ 1)) / sigma, P_z = 0
   }
 }
 
@@ -68,7 +76,13 @@ void ReferenceModel::FillRange(std::int64_t step, int begin, int end, Reference*
   const CirclePhase now = formation_.PhaseAt(step);
   const CirclePhase other = formation_.PhaseAt(printed_ ? step - 1 : step + 1);
   if (trajectories_.empty() && !formation_.is_static()) {
-    FillCircle(formation_, printed_, sigma_s_, now, other, begin, end, out);
+    if (printed_) {
+      FillCircle<true>(formation_.radius_m(), formation_.circle_phases(), sigma_s_, now, other,
+                       begin, end, out);
+    } else {
+      FillCircle<false>(formation_.radius_m(), formation_.circle_phases(), sigma_s_, now, other,
+                        begin, end, out);
+    }
     return;
   }
   for (int i = begin; i < end; ++i) {

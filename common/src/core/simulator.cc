@@ -1,12 +1,13 @@
 #include "skein/core/simulator.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 
-#include "multiversion.h"
 #include "skein/core/random.h"
 #include "skein/core/worker_pool.h"
+#include "step_kernels.h"
 
 namespace skein::core {
 
@@ -48,22 +49,6 @@ inline void AddConsensusTermBranchless(const Vec3& s_i, const Vec3& s_j, bool w_
   }
 }
 
-// out[j] = CalcErrorTerm(gains, xi[j], r[j]) for j in [begin, end), vectorised over agents.
-SKEIN_FLOAT_CLONES
-void CalcErrorTerms(Gains gains, const AgentState* xi, const Reference* r, int begin, int end,
-                    Vec3* out) {
-  for (int j = begin; j < end; ++j) out[j] = CalcErrorTerm(gains, xi[j], r[j]);
-}
-
-// out[i] = kappa Delta r_iv = (next[i].vel - now[i].vel) / sigma (ReferenceModel::Feedforward).
-SKEIN_FLOAT_CLONES
-void CalcFeedforward(double sigma_s, const Reference* now, const Reference* next, int begin,
-                     int end, Vec3* out) {
-  for (int i = begin; i < end; ++i) {
-    for (int a = 0; a < 3; ++a) out[i][a] = (next[i].vel[a] - now[i].vel[a]) / sigma_s;
-  }
-}
-
 }  // namespace
 
 namespace detail {
@@ -94,7 +79,7 @@ class SimulatorEngine {
     std::vector<std::int64_t> ring_step;
     // Error terms: with compensation s(xi(s), r(s)) per ring slot; without, s(xi(t - l), r(t))
     // for l = 0..tau_m (remade each step). Empty if the step computes them per neighbour.
-    std::vector<std::vector<Vec3>> err;
+    std::vector<std::vector<kernels::PaddedVec3>> err;
     std::vector<Vec3> inputs;
     NetworkRealization realization;
   };
@@ -111,8 +96,8 @@ class SimulatorEngine {
     return static_cast<int>(static_cast<std::int64_t>(topology_.num_agents()) * part / parts_);
   }
   void DrawAndPrepare(Replica& rep, int part);
-  template <bool kShared>
-  void Update(Replica& rep, int part);
+  void UpdateShared(Replica& rep, int i0, int i1);
+  void UpdatePerNeighbour(Replica& rep, int i0, int i1);
   void RunTask(int task, int phase);
 
   SwarmSpec spec_;
@@ -123,7 +108,8 @@ class SimulatorEngine {
   bool shared_terms_;  // error terms computed once per (agent, delay), else per neighbour
   std::int64_t step_ = 0;
   std::vector<std::vector<Reference>> ref_ring_;  // r(s) for s in [t - tau_m - 1, t + 1]
-  std::vector<Vec3> ff_ring_[2];  // kappa Delta r_v(s) for s = t (slot t & 1) and t + 1
+  // kappa Delta r_v(s) for s = t (slot t & 1) and t + 1.
+  std::vector<kernels::PaddedVec3> ff_ring_[2];
   std::vector<int> adj_channel_;  // channel id j -> i per adjacency entry of i, in adjacency order
   std::vector<Replica> replicas_;
   std::vector<StepView> views_;
@@ -150,8 +136,9 @@ SimulatorEngine::SimulatorEngine(const SwarmSpec& spec, const std::vector<std::u
   }
   for (std::int64_t s = -tau_m_; s <= 1; ++s) reference_.FillAll(s, &RefSlot(s));
   for (std::vector<Reference>& slot : ref_ring_) slot.resize(n);
-  for (std::vector<Vec3>& slot : ff_ring_) slot.resize(n);
-  CalcFeedforward(spec_.sigma_s, RefsAt(0).data(), RefsAt(1).data(), 0, n, ff_ring_[0].data());
+  for (std::vector<kernels::PaddedVec3>& slot : ff_ring_) slot.resize(n);
+  kernels::CalcFeedforward(spec_.sigma_s, RefsAt(0).data(), RefsAt(1).data(), 0, n,
+                           ff_ring_[0].data());
   // Shared terms cost tau_m + 1 error terms per agent and step without compensation (one with),
   // per-neighbour terms 1 + degree: take the cheaper.
   const double mean_degree = n > 0 ? 2.0 * topology_.num_edges() / n : 0.0;
@@ -171,15 +158,13 @@ SimulatorEngine::SimulatorEngine(const SwarmSpec& spec, const std::vector<std::u
       rep.ring_step[Slot(s)] = s;
     }
     if (shared_terms_) {
-      rep.err.assign(compensated_ ? slots : slots - 1, std::vector<Vec3>(n));
+      rep.err.assign(compensated_ ? slots : slots - 1, std::vector<kernels::PaddedVec3>(n));
     }
     if (compensated_) {
       // s(xi(s), r(s)) for the steps a delay can reach (s >= -tau_m).
       for (std::int64_t s = -tau_m_; s <= 0; ++s) {
-        const std::vector<Reference>& r = RefsAt(s);
-        for (int i = 0; i < n; ++i) {
-          rep.err[Slot(s)][i] = CalcErrorTerm(spec_.gains, rep.ring[Slot(s)][i], r[i]);
-        }
+        kernels::CalcErrorTerms(spec_.gains, rep.ring[Slot(s)].data(), RefsAt(s).data(), 0, n,
+                                rep.err[Slot(s)].data());
       }
     }
     rep.inputs.resize(n);
@@ -207,23 +192,20 @@ void SimulatorEngine::DrawAndPrepare(Replica& rep, int part) {
   const int i0 = PartBegin(part), i1 = PartBegin(part + 1);
   for (int l = 0; l <= tau_m_; ++l) {
     const std::size_t slot = Slot(t - l);
-    Vec3* out = rep.err[l].data();
+    kernels::PaddedVec3* out = rep.err[l].data();
     if (rep.ring_step[slot] != t - l) {  // not held (never, with the constant initial function)
-      for (int j = i0; j < i1; ++j) out[j] = CalcErrorTerm(gains, AgentState{}, ref_now[j]);
+      for (int j = i0; j < i1; ++j)
+        out[j] = kernels::Pad(CalcErrorTerm(gains, AgentState{}, ref_now[j]));
       continue;
     }
-    CalcErrorTerms(gains, rep.ring[slot].data(), ref_now, i0, i1, out);
+    kernels::CalcErrorTerms(gains, rep.ring[slot].data(), ref_now, i0, i1, out);
   }
 }
 
-// Phase 2 for agents [PartBegin(part), PartBegin(part + 1)): u(t) from the drawn network (Eq. 12)
-// and xi(t + 1) (Eq. 1); replica 0 also fills its agents' r(t + 2), which no replica reads during
-// this step. kShared: error terms from rep.err, else made here per sample.
-template <bool kShared>
-void SimulatorEngine::Update(Replica& rep, int part) {
+// Phase 2 for agents [i0, i1), with error terms made here per sample (tau_m large against the
+// degree): u(t) from the drawn network (Eq. 12) and xi(t + 1) (Eq. 1).
+void SimulatorEngine::UpdatePerNeighbour(Replica& rep, int i0, int i1) {
   const std::int64_t t = step_;
-  const int i0 = PartBegin(part), i1 = PartBegin(part + 1);
-  const std::size_t slots = rep.ring.size();
   const bool compensated = compensated_;
   const Gains gains = spec_.gains;
   const double sigma_s = spec_.sigma_s;
@@ -231,60 +213,36 @@ void SimulatorEngine::Update(Replica& rep, int part) {
   const int* internal_delay = rep.realization.internal_delay.data();
   const int* channel_delay = rep.realization.channel_delay.data();
   const Reference* ref_now = RefsAt(t).data();
-  const Reference* ref_next = RefsAt(t + 1).data();
-  const Vec3* ff_now = ff_ring_[t & 1].data();
+  const kernels::PaddedVec3* ff_now = ff_ring_[t & 1].data();
   const int* adj = topology_.neighbours_begin(0);
   const int* adj_edge = topology_.neighbour_edges_begin(0);
   const int* adj_channel = adj_channel_.data();
-  // Per delay l = 0..tau_m: is xi(t - l) held, and where its states and error terms are.
-  constexpr int kMaxInline = 16;
-  std::vector<const AgentState*> heap_xi;
-  std::vector<const Vec3*> heap_err;
-  std::vector<std::uint8_t> heap_valid;
-  const AgentState* inline_xi[kMaxInline];
-  const Vec3* inline_err[kMaxInline];
-  std::uint8_t inline_valid[kMaxInline];
-  const AgentState** xi_at = inline_xi;
-  const Vec3** err_at = inline_err;
-  std::uint8_t* valid = inline_valid;
-  if (tau_m_ + 1 > kMaxInline) {
-    heap_xi.resize(tau_m_ + 1);
-    heap_err.resize(tau_m_ + 1);
-    heap_valid.resize(tau_m_ + 1);
-    xi_at = heap_xi.data();
-    err_at = heap_err.data();
-    valid = heap_valid.data();
-  }
-  for (int l = 0; l <= tau_m_; ++l) {
-    const std::size_t slot = Slot(t - l);
-    valid[l] = rep.ring_step[slot] == t - l;
-    xi_at[l] = rep.ring[slot].data();
-    err_at[l] =
-        kShared ? rep.err[compensated ? slot : static_cast<std::size_t>(l)].data() : nullptr;
+  // Per delay l = 0..tau_m: is xi(t - l) held, and where its states are.
+  const auto lags = static_cast<std::size_t>(tau_m_) + 1;
+  std::vector<const AgentState*> xi_at(lags);
+  std::vector<std::uint8_t> valid(lags);
+  for (std::size_t l = 0; l < lags; ++l) {
+    const std::int64_t s = t - static_cast<std::int64_t>(l);
+    valid[l] = rep.ring_step[Slot(s)] == s;
+    xi_at[l] = rep.ring[Slot(s)].data();
   }
   const auto tau_max = static_cast<unsigned>(tau_m_);
   const AgentState* xi = rep.ring[Slot(t)].data();
   AgentState* xi_next = rep.ring[Slot(t + 1)].data();
-  Vec3* err_next = kShared && compensated ? rep.err[Slot(t + 1)].data() : nullptr;
   Vec3* inputs = rep.inputs.data();
-  (void)slots;
-  // The error term of sample xi_j(t - l): shared, or made here against r_j(t - l) or r_j(t).
-  const auto term = [&](int l, int j) -> Vec3 {
-    if constexpr (kShared) {
-      return err_at[l][j];
-    } else {
-      const Reference& r = compensated ? RefsAt(t - l)[j] : ref_now[j];
-      return CalcErrorTerm(gains, xi_at[l][j], r);
-    }
+  // The error term of sample xi_j(t - l), against r_j(t - l) or r_j(t).
+  const auto term = [&](unsigned l, int j) -> Vec3 {
+    const Reference& r = compensated ? RefsAt(t - l)[j] : ref_now[j];
+    return CalcErrorTerm(gains, xi_at[l][j], r);
   };
   for (int i = i0; i < i1; ++i) {
-    const int tau_ii = internal_delay[i];
-    const bool self_held = static_cast<unsigned>(tau_ii) <= tau_max && valid[tau_ii] != 0;
+    const auto tau_ii = static_cast<unsigned>(internal_delay[i]);
+    const bool self_held = tau_ii <= tau_max && valid[tau_ii] != 0;
     // A sample that is not held counts as the zero state (as the agents' StateHistory does).
     const Vec3 s_i = self_held ? term(tau_ii, i)
                                : CalcErrorTerm(gains, AgentState{},
                                                compensated ? RefsAt(t - tau_ii)[i] : ref_now[i]);
-    Vec3 u = StartControlInput(s_i, ff_now[i]);
+    Vec3 u = StartControlInput(s_i, ff_now[i].vec3());
     const int k0 = topology_.adjacency_offset(i), k1 = topology_.adjacency_offset(i + 1);
     for (int k = k0; k < k1; ++k) {
       const int j = adj[k];
@@ -294,14 +252,66 @@ void SimulatorEngine::Update(Replica& rep, int part) {
       // w_ij: alive and held. Bitwise, not &&: alive is a coin flip per step, and a branch on it
       // would mispredict about a third of the time.
       const bool w_ij = (in_range & valid[l] & alive[adj_edge[k]]) != 0;
-      AddConsensusTermBranchless(s_i, term(static_cast<int>(l), j), w_ij, &u);
+      AddConsensusTermBranchless(s_i, term(l, j), w_ij, &u);
     }
     inputs[i] = u;
     xi_next[i] = StepModel(xi[i], u, sigma_s);
-    if constexpr (kShared) {
-      if (compensated) err_next[i] = CalcErrorTerm(gains, xi_next[i], ref_next[i]);
-    }
   }
+}
+
+// Phase 2 for agents [i0, i1) with the shared error terms in rep.err: the tables of step t for
+// kernels::UpdateAgents (u(t), xi(t + 1) and, with compensation, the error terms of t + 1).
+void SimulatorEngine::UpdateShared(Replica& rep, int i0, int i1) {
+  const std::int64_t t = step_;
+  // Per delay l = 0..tau_m, on the stack unless tau_m is large (parts of a replica run at once).
+  const auto lags = static_cast<std::size_t>(tau_m_) + 1;
+  constexpr std::size_t kInline = 16;
+  std::array<std::uint8_t, kInline> held_inline;
+  std::array<const kernels::PaddedVec3*, kInline> terms_inline;
+  std::array<const Reference*, kInline> refs_inline;
+  std::vector<std::uint8_t> held_heap;
+  std::vector<const kernels::PaddedVec3*> terms_heap;
+  std::vector<const Reference*> refs_heap;
+  std::uint8_t* held = held_inline.data();
+  const kernels::PaddedVec3** terms = terms_inline.data();
+  const Reference** refs = refs_inline.data();
+  if (lags > kInline) {
+    held_heap.resize(lags);
+    terms_heap.resize(lags);
+    refs_heap.resize(lags);
+    held = held_heap.data();
+    terms = terms_heap.data();
+    refs = refs_heap.data();
+  }
+  for (std::size_t l = 0; l < lags; ++l) {
+    const std::int64_t s = t - static_cast<std::int64_t>(l);
+    held[l] = rep.ring_step[Slot(s)] == s;
+    terms[l] = rep.err[compensated_ ? Slot(s) : l].data();
+    refs[l] = (compensated_ ? RefsAt(s) : RefsAt(t)).data();
+  }
+  kernels::ConsensusStep k;
+  k.adjacency_offset = topology_.adjacency_offsets();
+  k.neighbour = topology_.neighbours_begin(0);
+  k.neighbour_edge = topology_.neighbour_edges_begin(0);
+  k.neighbour_channel = adj_channel_.data();
+  k.link_alive = rep.realization.link_alive.data();
+  k.internal_delay = rep.realization.internal_delay.data();
+  k.channel_delay = rep.realization.channel_delay.data();
+  k.tau_max = static_cast<unsigned>(tau_m_);
+  k.held = held;
+  k.error_terms = terms;
+  k.self_refs = refs;
+  k.gains = spec_.gains;
+  k.sigma_s = spec_.sigma_s;
+  k.feedforward = ff_ring_[t & 1].data();
+  k.xi = rep.ring[Slot(t)].data();
+  k.xi_next = rep.ring[Slot(t + 1)].data();
+  k.inputs = rep.inputs.data();
+  if (compensated_) {
+    k.ref_next = RefsAt(t + 1).data();
+    k.error_terms_next = rep.err[Slot(t + 1)].data();
+  }
+  kernels::UpdateAgents(k, i0, i1);
 }
 
 void SimulatorEngine::RunTask(int task, int phase) {
@@ -312,17 +322,19 @@ void SimulatorEngine::RunTask(int task, int phase) {
     DrawAndPrepare(rep, part);
   }
   if (phase == 0 || phase == 2) {
+    // Phase 2: u(t) and xi(t + 1); replica 0 also fills its agents' r(t + 2), which no replica
+    // reads during this step.
+    const int i0 = PartBegin(part), i1 = PartBegin(part + 1);
     if (shared_terms_) {
-      Update<true>(rep, part);
+      UpdateShared(rep, i0, i1);
     } else {
-      Update<false>(rep, part);
+      UpdatePerNeighbour(rep, i0, i1);
     }
     if (r == 0) {
       // The shared per-step work, for the next step: r(t + 2) and kappa Delta r_v(t + 1).
-      const int i0 = PartBegin(part), i1 = PartBegin(part + 1);
       reference_.FillRange(step_ + 2, i0, i1, RefSlot(step_ + 2).data());
-      CalcFeedforward(spec_.sigma_s, RefsAt(step_ + 1).data(), RefsAt(step_ + 2).data(), i0, i1,
-                      ff_ring_[(step_ + 1) & 1].data());
+      kernels::CalcFeedforward(spec_.sigma_s, RefsAt(step_ + 1).data(), RefsAt(step_ + 2).data(),
+                               i0, i1, ff_ring_[(step_ + 1) & 1].data());
     }
   }
 }

@@ -47,6 +47,9 @@ class Formation {
             radius_m_ * (ph.cos_wt * cos_phi - ph.sin_wt * sin_phi), 0.0};
   }
   bool is_static() const { return static_; }
+  /// The circle's radius R and its per-agent [sin phi_i, cos phi_i, 0] (for loops over agents).
+  double radius_m() const { return radius_m_; }
+  const Vec3* circle_phases() const { return fixed_.data(); }
 
  private:
   FormationSpec::Kind kind_;

@@ -33,6 +33,8 @@ class Topology {
   /// Index of agent i's first entry in the adjacency arrays (neighbours_begin(i) - adjacency
   /// start).
   int adjacency_offset(int i) const { return offset_[i]; }
+  /// adjacency_offset(i) for i in [0, N], as one array.
+  const int* adjacency_offsets() const { return offset_.data(); }
   int max_degree() const;
 
   /// Id of the directed channel from -> to over undirected edge e: 2e + (from < to ? 0 : 1).
