@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 
 #include "skein/core/random.h"
@@ -36,18 +35,22 @@ std::vector<AgentState> MakeInitialStates(const SwarmSpec& spec) {
 
 namespace {
 
-// AddConsensusTerm (controller.h) with the select done on the bits, so that the compiler cannot
-// turn it into a branch on w_ij: the same result, u + (s_j - s_i) if w_ij else u unchanged.
-inline void AddConsensusTermBranchless(const Vec3& s_i, const Vec3& s_j, bool w_ij, Vec3* u) {
-  const std::uint64_t keep_sum = std::uint64_t{0} - static_cast<std::uint64_t>(w_ij);
-#pragma GCC unroll 3
-  for (int a = 0; a < 3; ++a) {
-    const double sum = (*u)[a] + (s_j[a] - s_i[a]);
-    const auto bits = (std::bit_cast<std::uint64_t>(sum) & keep_sum) |
-                      (std::bit_cast<std::uint64_t>((*u)[a]) & ~keep_sum);
-    (*u)[a] = std::bit_cast<double>(bits);
+// A per-delay table of one step: on the stack unless tau_m is large (the parts of a replica are
+// updated at once, so it cannot be a member).
+template <typename T>
+class LagTable {
+ public:
+  explicit LagTable(std::size_t size) {
+    if (size > kInline) heap_.resize(size);
   }
-}
+  T* data() { return heap_.empty() ? inline_.data() : heap_.data(); }
+  T& operator[](std::size_t l) { return data()[l]; }
+
+ private:
+  static constexpr std::size_t kInline = 16;
+  std::array<T, kInline> inline_{};
+  std::vector<T> heap_;
+};
 
 }  // namespace
 
@@ -96,8 +99,7 @@ class SimulatorEngine {
     return static_cast<int>(static_cast<std::int64_t>(topology_.num_agents()) * part / parts_);
   }
   void DrawAndPrepare(Replica& rep, int part);
-  void UpdateShared(Replica& rep, int i0, int i1);
-  void UpdatePerNeighbour(Replica& rep, int i0, int i1);
+  void Update(Replica& rep, int i0, int i1);
   void RunTask(int task, int phase);
 
   SwarmSpec spec_;
@@ -202,91 +204,23 @@ void SimulatorEngine::DrawAndPrepare(Replica& rep, int part) {
   }
 }
 
-// Phase 2 for agents [i0, i1), with error terms made here per sample (tau_m large against the
-// degree): u(t) from the drawn network (Eq. 12) and xi(t + 1) (Eq. 1).
-void SimulatorEngine::UpdatePerNeighbour(Replica& rep, int i0, int i1) {
+// Phase 2 for agents [i0, i1): u(t) from the drawn network (Eq. 12), xi(t + 1) (Eq. 1) and, with
+// compensation, the error terms of t + 1, by kernels::UpdateAgents over the tables of step t. Error
+// terms are read from rep.err, or (per-neighbour mode) made from the states where they are read.
+void SimulatorEngine::Update(Replica& rep, int i0, int i1) {
   const std::int64_t t = step_;
-  const bool compensated = compensated_;
-  const Gains gains = spec_.gains;
-  const double sigma_s = spec_.sigma_s;
-  const std::uint8_t* alive = rep.realization.link_alive.data();
-  const int* internal_delay = rep.realization.internal_delay.data();
-  const int* channel_delay = rep.realization.channel_delay.data();
-  const Reference* ref_now = RefsAt(t).data();
-  const kernels::PaddedVec3* ff_now = ff_ring_[t & 1].data();
-  const int* adj = topology_.neighbours_begin(0);
-  const int* adj_edge = topology_.neighbour_edges_begin(0);
-  const int* adj_channel = adj_channel_.data();
-  // Per delay l = 0..tau_m: is xi(t - l) held, and where its states are.
+  // Per delay l = 0..tau_m: is xi(t - l) held, its states, its error terms (shared mode), and the
+  // reference a self sample that is not held is taken against.
   const auto lags = static_cast<std::size_t>(tau_m_) + 1;
-  std::vector<const AgentState*> xi_at(lags);
-  std::vector<std::uint8_t> valid(lags);
-  for (std::size_t l = 0; l < lags; ++l) {
-    const std::int64_t s = t - static_cast<std::int64_t>(l);
-    valid[l] = rep.ring_step[Slot(s)] == s;
-    xi_at[l] = rep.ring[Slot(s)].data();
-  }
-  const auto tau_max = static_cast<unsigned>(tau_m_);
-  const AgentState* xi = rep.ring[Slot(t)].data();
-  AgentState* xi_next = rep.ring[Slot(t + 1)].data();
-  Vec3* inputs = rep.inputs.data();
-  // The error term of sample xi_j(t - l), against r_j(t - l) or r_j(t).
-  const auto term = [&](unsigned l, int j) -> Vec3 {
-    const Reference& r = compensated ? RefsAt(t - l)[j] : ref_now[j];
-    return CalcErrorTerm(gains, xi_at[l][j], r);
-  };
-  for (int i = i0; i < i1; ++i) {
-    const auto tau_ii = static_cast<unsigned>(internal_delay[i]);
-    const bool self_held = tau_ii <= tau_max && valid[tau_ii] != 0;
-    // A sample that is not held counts as the zero state (as the agents' StateHistory does).
-    const Vec3 s_i = self_held ? term(tau_ii, i)
-                               : CalcErrorTerm(gains, AgentState{},
-                                               compensated ? RefsAt(t - tau_ii)[i] : ref_now[i]);
-    Vec3 u = StartControlInput(s_i, ff_now[i].vec3());
-    const int k0 = topology_.adjacency_offset(i), k1 = topology_.adjacency_offset(i + 1);
-    for (int k = k0; k < k1; ++k) {
-      const int j = adj[k];
-      const auto tau_ji = static_cast<unsigned>(channel_delay[adj_channel[k]]);
-      const unsigned in_range = tau_ji <= tau_max ? 1U : 0U;
-      const unsigned l = in_range != 0 ? tau_ji : 0U;
-      // w_ij: alive and held. Bitwise, not &&: alive is a coin flip per step, and a branch on it
-      // would mispredict about a third of the time.
-      const bool w_ij = (in_range & valid[l] & alive[adj_edge[k]]) != 0;
-      AddConsensusTermBranchless(s_i, term(l, j), w_ij, &u);
-    }
-    inputs[i] = u;
-    xi_next[i] = StepModel(xi[i], u, sigma_s);
-  }
-}
-
-// Phase 2 for agents [i0, i1) with the shared error terms in rep.err: the tables of step t for
-// kernels::UpdateAgents (u(t), xi(t + 1) and, with compensation, the error terms of t + 1).
-void SimulatorEngine::UpdateShared(Replica& rep, int i0, int i1) {
-  const std::int64_t t = step_;
-  // Per delay l = 0..tau_m, on the stack unless tau_m is large (parts of a replica run at once).
-  const auto lags = static_cast<std::size_t>(tau_m_) + 1;
-  constexpr std::size_t kInline = 16;
-  std::array<std::uint8_t, kInline> held_inline;
-  std::array<const kernels::PaddedVec3*, kInline> terms_inline;
-  std::array<const Reference*, kInline> refs_inline;
-  std::vector<std::uint8_t> held_heap;
-  std::vector<const kernels::PaddedVec3*> terms_heap;
-  std::vector<const Reference*> refs_heap;
-  std::uint8_t* held = held_inline.data();
-  const kernels::PaddedVec3** terms = terms_inline.data();
-  const Reference** refs = refs_inline.data();
-  if (lags > kInline) {
-    held_heap.resize(lags);
-    terms_heap.resize(lags);
-    refs_heap.resize(lags);
-    held = held_heap.data();
-    terms = terms_heap.data();
-    refs = refs_heap.data();
-  }
+  LagTable<std::uint8_t> held(lags);
+  LagTable<const AgentState*> states(lags);
+  LagTable<const kernels::PaddedVec3*> terms(lags);
+  LagTable<const Reference*> refs(lags);
   for (std::size_t l = 0; l < lags; ++l) {
     const std::int64_t s = t - static_cast<std::int64_t>(l);
     held[l] = rep.ring_step[Slot(s)] == s;
-    terms[l] = rep.err[compensated_ ? Slot(s) : l].data();
+    states[l] = rep.ring[Slot(s)].data();
+    if (shared_terms_) terms[l] = rep.err[compensated_ ? Slot(s) : l].data();
     refs[l] = (compensated_ ? RefsAt(s) : RefsAt(t)).data();
   }
   kernels::ConsensusStep k;
@@ -298,9 +232,14 @@ void SimulatorEngine::UpdateShared(Replica& rep, int i0, int i1) {
   k.internal_delay = rep.realization.internal_delay.data();
   k.channel_delay = rep.realization.channel_delay.data();
   k.tau_max = static_cast<unsigned>(tau_m_);
-  k.held = held;
-  k.error_terms = terms;
-  k.self_refs = refs;
+  k.held = held.data();
+  if (shared_terms_) {
+    k.error_terms = terms.data();
+  } else {
+    k.states = states.data();
+    k.ref_now = RefsAt(t).data();
+  }
+  k.self_refs = refs.data();
   k.gains = spec_.gains;
   k.sigma_s = spec_.sigma_s;
   k.feedforward = ff_ring_[t & 1].data();
@@ -325,11 +264,7 @@ void SimulatorEngine::RunTask(int task, int phase) {
     // Phase 2: u(t) and xi(t + 1); replica 0 also fills its agents' r(t + 2), which no replica
     // reads during this step.
     const int i0 = PartBegin(part), i1 = PartBegin(part + 1);
-    if (shared_terms_) {
-      UpdateShared(rep, i0, i1);
-    } else {
-      UpdatePerNeighbour(rep, i0, i1);
-    }
+    Update(rep, i0, i1);
     if (r == 0) {
       // The shared per-step work, for the next step: r(t + 2) and kappa Delta r_v(t + 1).
       reference_.FillRange(step_ + 2, i0, i1, RefSlot(step_ + 2).data());

@@ -78,11 +78,31 @@ void CalcFeedforward(double sigma_s, const Reference* __restrict now,
 
 namespace {
 
-// s_i(t): agent i's own sample xi_i(t - tau_ii), its shared error term; a sample that is not held
-// counts as the zero state (as the agents' StateHistory does).
+// The error term of sample xi_j(t - l), made here against r_j(t) (the per-neighbour mode, without
+// delay compensation): four-double loads inside the structs, lane 3 unused.
+[[gnu::always_inline]] inline Lanes MakeTerm(const ConsensusStep& s, unsigned l, int j) {
+  const Lanes k1 = {s.gains.k1, s.gains.k1, s.gains.k1, s.gains.k1};
+  const Lanes k2 = {s.gains.k2, s.gains.k2, s.gains.k2, s.gains.k2};
+  const double* x = s.states[l][j].pos.data();
+  const double* q = s.ref_now[j].pos.data();
+  const Lanes x_tail = LoadLanes(x + 2), q_tail = LoadLanes(q + 2);
+  const Lanes vel = __builtin_shufflevector(x_tail, x_tail, 1, 2, 3, 3);
+  const Lanes ref_vel = __builtin_shufflevector(q_tail, q_tail, 1, 2, 3, 3);
+  return k1 * (LoadLanes(x) - LoadLanes(q)) + k2 * (vel - ref_vel);
+}
+
+// s_i(t): agent i's own sample xi_i(t - tau_ii), its error term; a sample that is not held counts
+// as the zero state (as the agents' StateHistory does). kShared: the term is in error_terms.
+template <bool kShared>
 [[gnu::always_inline]] inline Lanes SelfTerm(const ConsensusStep& s, int i) {
   const auto tau_ii = static_cast<unsigned>(s.internal_delay[i]);
-  if (tau_ii <= s.tau_max && s.held[tau_ii] != 0) return Load(s.error_terms[tau_ii][i]);
+  if (tau_ii <= s.tau_max && s.held[tau_ii] != 0) {
+    if constexpr (kShared) {
+      return Load(s.error_terms[tau_ii][i]);
+    } else {
+      return MakeTerm(s, tau_ii, i);
+    }
+  }
   return Load(
       CalcErrorTerm(s.gains, AgentState{}, s.self_refs[tau_ii <= s.tau_max ? tau_ii : 0][i]));
 }
@@ -90,6 +110,7 @@ namespace {
 // AddConsensusTerm for adjacency entry k of an agent with error term s_i: u + (s_j - s_i) where
 // w_ij (alive and held), else u unchanged (a select on the bits, never an addition of zero, and
 // never a branch on w_ij).
+template <bool kShared>
 [[gnu::always_inline]] inline Lanes AddNeighbour(const ConsensusStep& s, int k, Lanes s_i,
                                                  Lanes u) {
   const auto tau_ji = static_cast<unsigned>(s.channel_delay[s.neighbour_channel[k]]);
@@ -97,7 +118,13 @@ namespace {
   const unsigned l = in_range != 0 ? tau_ji : 0U;
   const std::int64_t w_ij = in_range & s.held[l] & s.link_alive[s.neighbour_edge[k]];
   const Mask keep_sum = Mask{} - w_ij;
-  const Lanes sum = u + (Load(s.error_terms[l][s.neighbour[k]]) - s_i);
+  Lanes s_j;
+  if constexpr (kShared) {
+    s_j = Load(s.error_terms[l][s.neighbour[k]]);
+  } else {
+    s_j = MakeTerm(s, l, s.neighbour[k]);
+  }
+  const Lanes sum = u + (s_j - s_i);
   return keep_sum ? sum : u;
 }
 
@@ -119,39 +146,48 @@ namespace {
   }
 }
 
-}  // namespace
-
-SKEIN_FLOAT_CLONES
-void UpdateAgents(const ConsensusStep& step, int begin, int end) {
-  const ConsensusStep s = step;  // locals: no store below can alias the tables
+template <bool kShared>
+[[gnu::always_inline]] inline void UpdateAgentsImpl(const ConsensusStep& s, int begin, int end) {
   int i = begin;
   // Two agents of equal degree at a time, their neighbours interleaved: two independent chains
   // of selects for the out-of-order core. Each agent's own order is unchanged.
   for (; i + 2 <= end; i += 2) {
     const int a0 = s.adjacency_offset[i], b0 = s.adjacency_offset[i + 1],
               b1 = s.adjacency_offset[i + 2];
-    const Lanes s_a = SelfTerm(s, i), s_b = SelfTerm(s, i + 1);
+    const Lanes s_a = SelfTerm<kShared>(s, i), s_b = SelfTerm<kShared>(s, i + 1);
     // StartControlInput: u = kappa Delta r_iv - s_i.
     Lanes u_a = Load(s.feedforward[i]) - s_a, u_b = Load(s.feedforward[i + 1]) - s_b;
     if (b0 - a0 == b1 - b0) {
       for (int m = 0; m < b0 - a0; ++m) {
-        u_a = AddNeighbour(s, a0 + m, s_a, u_a);
-        u_b = AddNeighbour(s, b0 + m, s_b, u_b);
+        u_a = AddNeighbour<kShared>(s, a0 + m, s_a, u_a);
+        u_b = AddNeighbour<kShared>(s, b0 + m, s_b, u_b);
       }
     } else {
-      for (int k = a0; k < b0; ++k) u_a = AddNeighbour(s, k, s_a, u_a);
-      for (int k = b0; k < b1; ++k) u_b = AddNeighbour(s, k, s_b, u_b);
+      for (int k = a0; k < b0; ++k) u_a = AddNeighbour<kShared>(s, k, s_a, u_a);
+      for (int k = b0; k < b1; ++k) u_b = AddNeighbour<kShared>(s, k, s_b, u_b);
     }
     Finish(s, i, u_a);
     Finish(s, i + 1, u_b);
   }
   for (; i < end; ++i) {
-    const Lanes s_i = SelfTerm(s, i);
+    const Lanes s_i = SelfTerm<kShared>(s, i);
     Lanes u = Load(s.feedforward[i]) - s_i;
     for (int k = s.adjacency_offset[i]; k < s.adjacency_offset[i + 1]; ++k) {
-      u = AddNeighbour(s, k, s_i, u);
+      u = AddNeighbour<kShared>(s, k, s_i, u);
     }
     Finish(s, i, u);
+  }
+}
+
+}  // namespace
+
+SKEIN_FLOAT_CLONES
+void UpdateAgents(const ConsensusStep& step, int begin, int end) {
+  const ConsensusStep s = step;  // locals: no store below can alias the tables
+  if (s.error_terms != nullptr) {
+    UpdateAgentsImpl<true>(s, begin, end);
+  } else {
+    UpdateAgentsImpl<false>(s, begin, end);
   }
 }
 

@@ -34,7 +34,11 @@ struct ConsensusStep {
   // r(t) (not) for a self sample that is not held.
   unsigned tau_max = 0;
   const std::uint8_t* held = nullptr;
+  // Per delay l, the shared error terms of every agent; if nullptr (per-neighbour mode, without
+  // compensation), each is made from states[l] and ref_now where it is read.
   const PaddedVec3* const* error_terms = nullptr;
+  const AgentState* const* states = nullptr;
+  const Reference* ref_now = nullptr;
   const Reference* const* self_refs = nullptr;
   Gains gains{};
   double sigma_s = 0.0;
