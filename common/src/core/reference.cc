@@ -46,27 +46,22 @@ void ReferenceModel::FillAll(std::int64_t step, std::vector<Reference>* out) con
 namespace {
 
 // The circle without deployment trajectories, Combine() written out so that it vectorises over
-// agents: the same operations on the same operands (Formation::Position), so the same bits. The
-// formation's radius and phases are copied to locals and `out` is restrict so that its stores
+// agents: the same operations on the same operands (Formation::CirclePosition), so the same bits.
+// The formation's radius and phases are copied to locals and `out` is restrict so that its stores
 // cannot alias them.
 template <bool kPrinted>
 SKEIN_FLOAT_CLONES void FillCircle(double radius_m, const Vec3* __restrict phase, double sigma_s,
                                    CirclePhase now, CirclePhase other, int begin, int end,
                                    Reference* __restrict out) {
   for (int i = begin; i < end; ++i) {
-    const double sin_phi = phase[i][0];
-    const double cos_phi = phase[i][1];
-    const double x_now = radius_m * (now.sin_wt * cos_phi + now.cos_wt * sin_phi);
-    const double y_now = radius_m * (now.cos_wt * cos_phi - now.sin_wt * sin_phi);
-    const double x_other = radius_m * (other.sin_wt * cos_phi + other.cos_wt * sin_phi);
-    const double y_other = radius_m * (other.cos_wt * cos_phi - other.sin_wt * sin_phi);
+    const Vec3 p_now = Formation::CirclePosition(radius_m, phase[i], now);
+    const Vec3 p_other = Formation::CirclePosition(radius_m, phase[i], other);
     Reference& r = out[i];
-    r.pos[0] = x_now;
-    r.pos[1] = y_now;
-    r.pos[2] = 0.0;
-    r.vel[0] = (kPrinted ? x_now - x_other : x_other - x_now) / sigma_s;
-    r.vel[1] = (kPrinted ? y_now - y_other : y_other - y_now) / sigma_s;
-    r.vel[2] = 0.0 / sigma_s;  // (P_z(t) - P_z(t -+ 1)) / sigma, P_z = 0
+#pragma GCC unroll 3
+    for (int a = 0; a < 3; ++a) {
+      r.pos[a] = p_now[a];
+      r.vel[a] = (kPrinted ? p_now[a] - p_other[a] : p_other[a] - p_now[a]) / sigma_s;
+    }
   }
 }
 

@@ -40,11 +40,15 @@ class Formation {
   /// per step).
   Vec3 Position(int i, const CirclePhase& ph) const {
     if (static_) return fixed_[i];
-    const double sin_phi = fixed_[i][0];
-    const double cos_phi = fixed_[i][1];
-    // R sin(wt + phi), R cos(wt + phi)
-    return {radius_m_ * (ph.sin_wt * cos_phi + ph.cos_wt * sin_phi),
-            radius_m_ * (ph.cos_wt * cos_phi - ph.sin_wt * sin_phi), 0.0};
+    return CirclePosition(radius_m_, fixed_[i], ph);
+  }
+  /// The circle's P_i(t) = [R sin(wt + phi_i), R cos(wt + phi_i), 0] from R, agent i's entry of
+  /// circle_phases() and the phase of t: the one expression every process uses.
+  static Vec3 CirclePosition(double radius_m, const Vec3& phase_i, const CirclePhase& ph) {
+    const double sin_phi = phase_i[0];
+    const double cos_phi = phase_i[1];
+    return {radius_m * (ph.sin_wt * cos_phi + ph.cos_wt * sin_phi),
+            radius_m * (ph.cos_wt * cos_phi - ph.sin_wt * sin_phi), 0.0};
   }
   bool is_static() const { return static_; }
   /// The circle's radius R and its per-agent [sin phi_i, cos phi_i, 0] (for loops over agents).
